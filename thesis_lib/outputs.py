@@ -96,6 +96,7 @@ class Outputs:
 
     def _write_manifest(self) -> None:
         data = {"notebook": self.notebook, "profile": self.profile, "revision": self.revision,
+                "modules": loaded_library_files(),
                 "outputs": dict(sorted(self._manifest.items()))}
         atomic_write_bytes(self._manifest_path(), (json.dumps(data, indent=1) + "\n").encode())
 
@@ -159,6 +160,24 @@ class Outputs:
         atomic_write_bytes(path, (json.dumps({"provenance": prov, "data": obj}, indent=1, default=float) + "\n").encode())
         self._register(path, prov)
         return path
+
+
+def loaded_library_files() -> list[str]:
+    """The thesis_lib source files imported so far (repository-relative).
+
+    Recorded in the manifest so the runner can tell whether a notebook's code changed.
+    """
+    import sys
+
+    files = set()
+    for name, module in list(sys.modules.items()):
+        path = getattr(module, "__file__", None)
+        if (name == "thesis_lib" or name.startswith("thesis_lib.")) and path:
+            try:
+                files.add(Path(path).resolve().relative_to(REPO_ROOT).as_posix())
+            except ValueError:
+                pass
+    return sorted(files)
 
 
 def now_iso() -> str:

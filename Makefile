@@ -1,0 +1,41 @@
+# The README's commands. Each works on a fresh clone: it creates .venv, installs environment.txt
+# and the package, and registers the notebooks' Jupyter kernel inside the venv.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+PYTEST_ARGS ?=
+
+.PHONY: install test reproduce smoke thesis lab clean-results help
+
+help:
+	@echo "make reproduce   regenerate every result of the default profile into results/default/"
+	@echo "make test        run the test suite (uses real data under \$$THESIS_DATA_ROOT or ../shared/data)"
+	@echo "make smoke       regenerate the smoke profile (what CI runs) into results/smoke/"
+	@echo "make thesis      the thesis protocol on the real datasets (GPU machine)"
+	@echo "make lab         JupyterLab on notebooks/"
+
+$(STAMP): environment.txt pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -r environment.txt
+	$(PY) -m pip install --quiet --no-deps -e .
+	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (thesis_lib)"
+	touch $(STAMP)
+
+install: $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+reproduce: $(STAMP)
+	$(PY) -m thesis_lib regenerate --profile default
+
+smoke: $(STAMP)
+	$(PY) -m thesis_lib regenerate --profile smoke
+
+thesis: $(STAMP)
+	$(PY) -m thesis_lib regenerate --profile thesis
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab notebooks/

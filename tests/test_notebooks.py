@@ -1,0 +1,27 @@
+"""Every chapter notebook runs end to end in the smoke profile, and source notebooks carry no outputs."""
+
+import nbformat
+import pytest
+
+from thesis_lib import regenerate as rg
+
+NOTEBOOKS = rg.notebooks()
+
+
+@pytest.mark.parametrize("nb", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_source_notebook_has_no_outputs_and_a_parameters_cell(nb):
+    book = nbformat.read(str(nb), as_version=4)
+    code = [c for c in book.cells if c.cell_type == "code"]
+    assert all(not c.get("outputs") and c.get("execution_count") is None for c in code), f"{nb.name} has outputs"
+    tagged = [c for c in code if "parameters" in c.metadata.get("tags", [])]
+    assert len(tagged) == 1, f"{nb.name}: expected one cell tagged 'parameters'"
+    for name in ("profile", "data_root", "results_base", "seed"):
+        assert f"{name} =" in tagged[0].source, f"{nb.name}: parameters cell lacks {name}"
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("nb", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_runs_in_smoke_profile(nb, tmp_path):
+    rg.regenerate("smoke", only=[nb.stem], base=tmp_path, force=True, progress=False)
+    assert (tmp_path / "smoke" / "notebooks" / nb.name).exists()
+    assert (tmp_path / "smoke" / "REPORT.md").exists()
