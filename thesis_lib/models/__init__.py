@@ -1,0 +1,1 @@
+"""Models: the EfficientNet-B2 signal-image classifier of Chapter 3 (``cnn``)."""
