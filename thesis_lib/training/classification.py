@@ -1,0 +1,381 @@
+"""Training and evaluating the signal-image classifier of Chapter 3 with PyTorch Lightning.
+
+Thesis §3.3.7: EfficientNet-B2, SGD with learning rate 0.1 and momentum 0.9, the learning rate
+multiplied by 0.1 every 30 epochs, batch size 40, at least 150 epochs with early stopping and
+checkpoints on validation accuracy, 16-bit mixed precision with fp32 batch-norm and master
+weights, gradient clipping at 0.5. ``TrainConfig()`` holds exactly these values; the CPU
+profiles scale epochs and the StepLR period down together (``TrainConfig.scaled``).
+
+Three pieces:
+
+* ``SignalImageDataModule`` serves H x W x 3 uint8 signal images (a representation cache
+  entry or an array) for given train / validation / test indices, with or without AIS
+  (augmentation in image space, §3.3.5), in worker processes;
+* ``SignalImageClassifier`` the LightningModule;
+* ``fit_and_test`` trains, selects the model (best validation accuracy, or the final epoch
+  when there is no validation split) and only then evaluates the test split, exactly once.
+
+Precision: ``precision="auto"`` is ``"16-mixed"`` on GPUs (fp16 autocast, fp32 master weights,
+batch-norm kept in fp32 by autocast, dynamic loss scaling) and ``"32-true"`` on CPU, where
+neither fp16 autocast is supported nor bf16 autocast faster for EfficientNet.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import cv2
+import lightning as L
+import numpy as np
+import torch
+from torch import nn
+from torch.utils.data import DataLoader, Dataset
+
+from ..metrics.classification import classification_metrics, confusion_matrix
+from ..models.cnn import describe_init, efficientnet
+
+#: ImageNet statistics used by torchvision's EfficientNets (so local ImageNet weights fit).
+IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
+IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
+
+#: An AIS augmentation: (uint8 H x W x 3 image, numpy Generator) -> uint8 H x W x 3 image.
+Augment = Callable[[np.ndarray, np.random.Generator], np.ndarray]
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Hyperparameters of one training run; the defaults are the thesis protocol (§3.3.7)."""
+
+    max_epochs: int = 300
+    min_epochs: int = 150
+    lr: float = 0.1
+    momentum: float = 0.9
+    weight_decay: float = 0.0
+    lr_step_epochs: int = 30
+    lr_gamma: float = 0.1
+    batch_size: int = 40
+    gradient_clip_val: float = 0.5
+    precision: str = "auto"  # "auto": 16-mixed on GPU, 32-true on CPU
+    early_stopping_patience: int | None = 30  # epochs without val-accuracy gain (after min_epochs)
+    selection: str = "val"  # "val": best validation accuracy; "last": final epoch
+    arch: str = "efficientnet_b2"
+    weights_path: str | None = None  # local ImageNet state dict; None = random init
+    dropout: float | None = None
+    accelerator: str = "auto"
+    devices: Any = "auto"
+    strategy: str = "auto"  # "ddp" for several GPUs / nodes
+    num_nodes: int = 1
+    num_workers: int = 2
+    seed: int = 0
+    deterministic: bool = False
+
+    def __post_init__(self):
+        if self.selection not in ("val", "last"):
+            raise ValueError("selection must be 'val' or 'last'")
+        if self.min_epochs > self.max_epochs:
+            raise ValueError("min_epochs > max_epochs")
+
+    def scaled(self, epochs: int, **changes) -> "TrainConfig":
+        """The thesis schedule compressed to ``epochs`` (for the CPU profiles).
+
+        The StepLR period and the early-stopping patience shrink in proportion to
+        ``epochs / min_epochs`` (thesis: a step every 30 of at least 150 epochs, i.e. every fifth),
+        and training runs exactly ``epochs`` epochs.
+        """
+        ratio = epochs / self.min_epochs
+        patience = None if self.early_stopping_patience is None else max(1, round(self.early_stopping_patience * ratio))
+        base = dict(max_epochs=epochs, min_epochs=epochs, lr_step_epochs=max(1, round(self.lr_step_epochs * ratio)),
+                    early_stopping_patience=patience)
+        return dataclasses.replace(self, **{**base, **changes})
+
+    def resolved_precision(self, accelerator: str) -> str:
+        if self.precision != "auto":
+            return self.precision
+        return "16-mixed" if accelerator in ("gpu", "cuda") else "32-true"
+
+
+def resolve_accelerator(accelerator: str) -> str:
+    """``"auto"`` -> ``"gpu"`` where CUDA is available, else ``"cpu"``."""
+    if accelerator == "auto":
+        return "gpu" if torch.cuda.is_available() else "cpu"
+    return accelerator
+
+
+# -- data ------------------------------------------------------------------------------------
+
+class SignalImageDataset(Dataset):
+    """Items ``(image float32 3 x H x W, label, dataset index)`` of the selected indices.
+
+    ``images[i]`` must return an H x W x 3 uint8 array (a ``RepresentationCache`` entry or a
+    numpy array). Images are resized to ``image_size`` (if given; bilinear), optionally
+    augmented, scaled to [0, 1] and normalised with the ImageNet statistics.
+
+    The AIS generator of a sample is seeded from torch's RNG of the loading process, which
+    Lightning seeds per worker from the run seed: the same seed and worker count give the
+    same augmentations, and every epoch draws new ones.
+    """
+
+    def __init__(self, images, labels, indices, *, image_size: int | tuple[int, int] | None = None,
+                 augment: Augment | None = None, normalize: bool = True):
+        self.images = images
+        self.labels = np.asarray(labels, dtype=np.int64)
+        self.indices = np.asarray(indices, dtype=np.int64)
+        if isinstance(image_size, int):
+            image_size = (image_size, image_size)
+        self.image_size = image_size
+        self.augment = augment
+        self.normalize = normalize
+
+    def __len__(self) -> int:
+        return len(self.indices)
+
+    def __getitem__(self, i: int):
+        idx = int(self.indices[i])
+        img = np.asarray(self.images[idx])
+        if img.ndim != 3 or img.shape[2] != 3 or img.dtype != np.uint8:
+            raise ValueError(f"image {idx}: expected H x W x 3 uint8, got {img.shape} {img.dtype}")
+        if self.image_size is not None and img.shape[:2] != tuple(self.image_size):
+            img = cv2.resize(img, (self.image_size[1], self.image_size[0]), interpolation=cv2.INTER_LINEAR)
+        if self.augment is not None:
+            rng = np.random.default_rng(int(torch.randint(0, 2**62, ()).item()))
+            img = self.augment(img, rng)
+        x = img.astype(np.float32) / 255.0
+        if self.normalize:
+            x = (x - IMAGENET_MEAN) / IMAGENET_STD
+        return torch.from_numpy(np.ascontiguousarray(x.transpose(2, 0, 1))), int(self.labels[idx]), idx
+
+
+class SignalImageDataModule(L.LightningDataModule):
+    """Train / validation / test loaders over one set of signal images.
+
+    ``augment`` (AIS) is applied to the training split only. ``val_idx`` may be empty (model
+    selection on the final epoch). The test loader is built only for ``trainer.test``.
+    """
+
+    def __init__(self, images, labels, train_idx, val_idx, test_idx, *, batch_size: int = 40,
+                 num_workers: int = 2, image_size: int | tuple[int, int] | None = None,
+                 augment: Augment | None = None, normalize: bool = True, class_names: Sequence[str] | None = None):
+        super().__init__()
+        self.images, self.labels = images, np.asarray(labels, dtype=np.int64)
+        self.train_idx, self.val_idx, self.test_idx = (np.asarray(a, dtype=np.int64) for a in (train_idx, val_idx, test_idx))
+        overlap = (set(self.train_idx) & set(self.test_idx)) | (set(self.val_idx) & set(self.test_idx)) | (set(self.train_idx) & set(self.val_idx))
+        if overlap:
+            raise ValueError(f"train/val/test indices overlap ({len(overlap)} shared)")
+        self.batch_size, self.num_workers = int(batch_size), int(num_workers)
+        self.image_size, self.augment, self.normalize = image_size, augment, normalize
+        self.class_names = list(class_names) if class_names is not None else None
+
+    @property
+    def num_classes(self) -> int:
+        return len(self.class_names) if self.class_names else int(self.labels.max()) + 1
+
+    def _dataset(self, idx, augment=None) -> SignalImageDataset:
+        return SignalImageDataset(self.images, self.labels, idx, image_size=self.image_size,
+                                  augment=augment, normalize=self.normalize)
+
+    def _loader(self, ds: Dataset, shuffle: bool) -> DataLoader:
+        return DataLoader(ds, batch_size=self.batch_size, shuffle=shuffle, num_workers=self.num_workers,
+                          persistent_workers=self.num_workers > 0, pin_memory=torch.cuda.is_available(),
+                          drop_last=False)
+
+    def train_dataloader(self) -> DataLoader:
+        return self._loader(self._dataset(self.train_idx, self.augment), shuffle=True)
+
+    def val_dataloader(self) -> DataLoader:
+        return self._loader(self._dataset(self.val_idx), shuffle=False)
+
+    def test_dataloader(self) -> DataLoader:
+        return self._loader(self._dataset(self.test_idx), shuffle=False)
+
+
+# -- model -----------------------------------------------------------------------------------
+
+class SignalImageClassifier(L.LightningModule):
+    """EfficientNet on signal images, optimised as in thesis §3.3.7.
+
+    ``model`` replaces the EfficientNet (used by tests and benchmarks with tiny networks).
+    After ``trainer.test`` the gathered test predictions are in ``self.test_outputs``
+    (``indices``, ``labels``, ``scores``; deduplicated across DDP ranks).
+    """
+
+    def __init__(self, num_classes: int, *, arch: str = "efficientnet_b2", weights_path: str | None = None,
+                 dropout: float | None = None, lr: float = 0.1, momentum: float = 0.9, weight_decay: float = 0.0,
+                 lr_step_epochs: int = 30, lr_gamma: float = 0.1, model: nn.Module | None = None):
+        super().__init__()
+        self.save_hyperparameters(ignore=["model"])
+        self.net = model if model is not None else efficientnet(num_classes, arch, weights_path, dropout)
+        self.loss = nn.CrossEntropyLoss()
+        from torchmetrics.classification import MulticlassAccuracy
+
+        # torchmetrics keeps exact counts across DDP ranks for the selection metric
+        self.val_acc = MulticlassAccuracy(num_classes, average="micro")
+        self._test_parts: list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = []
+        self.test_outputs: dict[str, np.ndarray] | None = None
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.net(x)
+
+    def training_step(self, batch, batch_idx):
+        x, y, _ = batch
+        logits = self(x)
+        loss = self.loss(logits, y)
+        self.log("train_loss", loss, on_step=False, on_epoch=True, sync_dist=True, batch_size=len(y))
+        self.log("train_acc", (logits.argmax(1) == y).float().mean(), on_step=False, on_epoch=True,
+                 sync_dist=True, batch_size=len(y))
+        self.log("lr", self.trainer.optimizers[0].param_groups[0]["lr"], on_step=False, on_epoch=True, batch_size=len(y))
+        return loss
+
+    def validation_step(self, batch, batch_idx):
+        x, y, _ = batch
+        logits = self(x)
+        self.val_acc.update(logits, y)
+        self.log("val_loss", self.loss(logits, y), on_epoch=True, sync_dist=True, batch_size=len(y))
+        self.log("val_acc", self.val_acc, on_epoch=True, batch_size=len(y))
+
+    def on_test_epoch_start(self):
+        self._test_parts = []
+
+    def test_step(self, batch, batch_idx):
+        x, y, idx = batch
+        self._test_parts.append((idx, y, self(x).float()))
+
+    def on_test_epoch_end(self):
+        idx = torch.cat([p[0] for p in self._test_parts])
+        y = torch.cat([p[1] for p in self._test_parts])
+        s = torch.cat([p[2] for p in self._test_parts])
+        if self.trainer.world_size > 1:
+            # DistributedSampler pads the ranks to equal length; gather then drop repeated indices
+            idx, y, s = (self.all_gather(t).flatten(0, 1) for t in (idx, y, s))
+        idx, y, s = idx.cpu().numpy(), y.cpu().numpy(), s.cpu().numpy()
+        _, first = np.unique(idx, return_index=True)
+        self.test_outputs = {"indices": idx[first], "labels": y[first], "scores": s[first]}
+        self._test_parts = []
+
+    def configure_optimizers(self):
+        hp = self.hparams
+        opt = torch.optim.SGD(self.parameters(), lr=hp.lr, momentum=hp.momentum, weight_decay=hp.weight_decay)
+        sched = torch.optim.lr_scheduler.StepLR(opt, step_size=hp.lr_step_epochs, gamma=hp.lr_gamma)
+        return {"optimizer": opt, "lr_scheduler": {"scheduler": sched, "interval": "epoch"}}
+
+
+# -- one run ---------------------------------------------------------------------------------
+
+@dataclass
+class RunResult:
+    """What one ``fit_and_test`` produced; ``metrics`` are on the test split, computed once."""
+
+    metrics: dict[str, float]
+    confusion: np.ndarray
+    labels: np.ndarray
+    scores: np.ndarray
+    indices: np.ndarray
+    selection: str  # "best validation accuracy (epoch e)" or "final epoch (e)"
+    selected_epoch: int
+    epochs_trained: int
+    init: str
+    log_dir: str
+    fit_seconds: float
+    precision: str
+    history: list[dict] = field(default_factory=list)
+
+    def summary(self) -> dict:
+        return {"metrics": self.metrics, "selection": self.selection, "selected_epoch": self.selected_epoch,
+                "epochs_trained": self.epochs_trained, "init": self.init, "log_dir": self.log_dir,
+                "fit_seconds": self.fit_seconds, "precision": self.precision}
+
+
+class _EpochRecorder(L.Callback):
+    """Keeps the per-epoch logged values (also written by the CSV logger) for the result."""
+
+    def __init__(self):
+        self.history: list[dict] = []
+
+    def on_train_epoch_end(self, trainer, pl_module):
+        row = {"epoch": trainer.current_epoch}
+        row.update({k: float(v) for k, v in trainer.callback_metrics.items() if torch.as_tensor(v).numel() == 1})
+        self.history.append(row)
+
+
+def fit_and_test(datamodule: SignalImageDataModule, config: TrainConfig, *, log_dir: str | Path,
+                 run_name: str, num_classes: int | None = None, model: nn.Module | None = None,
+                 callbacks: Sequence[L.Callback] = ()) -> RunResult:
+    """Train on the training split, select a model without the test split, then test it once.
+
+    Selection: with ``config.selection == "val"`` (needs a non-empty validation split carved
+    from the training data) the checkpoint of best validation accuracy, with early stopping
+    after ``min_epochs``; with ``"last"`` the weights after the final epoch (no validation
+    loop runs). The test split is loaded only by the single ``trainer.test`` call after
+    ``trainer.fit`` has returned. CSV logs go to ``log_dir/run_name/``.
+    """
+    from lightning.pytorch.callbacks import EarlyStopping, ModelCheckpoint
+    from lightning.pytorch.loggers import CSVLogger
+
+    num_classes = int(num_classes or datamodule.num_classes)
+    use_val = config.selection == "val"
+    if use_val and len(datamodule.val_idx) == 0:
+        raise ValueError("selection='val' needs a validation split carved from the training data")
+    L.seed_everything(config.seed, workers=True, verbose=False)
+    module = SignalImageClassifier(num_classes, arch=config.arch, weights_path=config.weights_path,
+                                   dropout=config.dropout, lr=config.lr, momentum=config.momentum,
+                                   weight_decay=config.weight_decay, lr_step_epochs=config.lr_step_epochs,
+                                   lr_gamma=config.lr_gamma, model=model)
+    log_dir = Path(log_dir)
+    logger = CSVLogger(save_dir=str(log_dir), name=run_name, version="")
+    recorder = _EpochRecorder()
+    cbs: list[L.Callback] = [recorder, *callbacks]
+    ckpt = None
+    if use_val:
+        ckpt = ModelCheckpoint(dirpath=str(log_dir / run_name / "checkpoints"), monitor="val_acc", mode="max",
+                               save_top_k=1, filename="best-{epoch}", save_weights_only=True)
+        cbs.append(ckpt)
+        if config.early_stopping_patience is not None:
+            cbs.append(EarlyStopping(monitor="val_acc", mode="max", patience=config.early_stopping_patience))
+    accelerator = resolve_accelerator(config.accelerator)
+    precision = config.resolved_precision(accelerator)
+    trainer = L.Trainer(
+        accelerator=accelerator, devices=config.devices, strategy=config.strategy, num_nodes=config.num_nodes,
+        precision=precision, max_epochs=config.max_epochs, min_epochs=config.min_epochs,
+        gradient_clip_val=config.gradient_clip_val, logger=logger, callbacks=cbs,
+        limit_val_batches=1.0 if use_val else 0, num_sanity_val_steps=0, deterministic=config.deterministic,
+        enable_progress_bar=False, enable_model_summary=False, enable_checkpointing=use_val,
+        log_every_n_steps=1)
+    t0 = time.perf_counter()
+    trainer.fit(module, datamodule=datamodule)
+    fit_seconds = time.perf_counter() - t0
+    epochs_trained = trainer.current_epoch
+    if use_val:
+        best = ckpt.best_model_path
+        selected_epoch = int(Path(best).stem.split("epoch=")[-1]) if best else epochs_trained - 1
+        trainer.test(module, datamodule=datamodule, ckpt_path=best or None, verbose=False, weights_only=True)
+        selection = f"best validation accuracy (epoch {selected_epoch + 1} of {epochs_trained})"
+    else:
+        selected_epoch = epochs_trained - 1
+        trainer.test(module, datamodule=datamodule, verbose=False)
+        selection = f"final epoch ({epochs_trained})"
+    out = module.test_outputs
+    metrics = classification_metrics(out["labels"], out["scores"], num_classes, top_k=5)
+    result = RunResult(metrics=metrics, confusion=confusion_matrix(out["labels"], out["scores"], num_classes),
+                       labels=out["labels"], scores=out["scores"], indices=out["indices"], selection=selection,
+                       selected_epoch=selected_epoch + 1, epochs_trained=epochs_trained,
+                       init=describe_init(config.weights_path), log_dir=str(log_dir / run_name),
+                       fit_seconds=fit_seconds, precision=precision, history=recorder.history)
+    if trainer.is_global_zero:
+        path = log_dir / run_name / "result.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({**result.summary(), "config": dataclasses.asdict(config)}, indent=1, default=str))
+    return result
+
+
+def mean_std(values: Sequence[float]) -> tuple[float, float]:
+    """Mean and sample standard deviation (ddof=1; 0 for a single value) of per-seed results."""
+    v = np.asarray(values, dtype=np.float64)
+    return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else 0.0
+
+
+__all__ = ["TrainConfig", "SignalImageDataset", "SignalImageDataModule", "SignalImageClassifier", "RunResult",
+           "fit_and_test", "mean_std", "resolve_accelerator", "IMAGENET_MEAN", "IMAGENET_STD"]
