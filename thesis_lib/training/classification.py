@@ -227,7 +227,8 @@ class SignalImageClassifier(L.LightningModule):
         self.log("train_loss", loss, on_step=False, on_epoch=True, sync_dist=True, batch_size=len(y))
         self.log("train_acc", (logits.argmax(1) == y).float().mean(), on_step=False, on_epoch=True,
                  sync_dist=True, batch_size=len(y))
-        self.log("lr", self.trainer.optimizers[0].param_groups[0]["lr"], on_step=False, on_epoch=True, batch_size=len(y))
+        self.log("lr", self.trainer.optimizers[0].param_groups[0]["lr"], on_step=False, on_epoch=True, sync_dist=True,
+                 batch_size=len(y))
         return loss
 
     def validation_step(self, batch, batch_idx):
