@@ -127,3 +127,18 @@ def test_parse_is_fast(ntu_dir):
     for _ in range(10):
         ntu.read_skeleton(path)
     assert (time.perf_counter() - t) / 10 < 0.1, "a 100-frame file should parse in well under 100 ms"
+
+
+def test_empty_leading_frames_are_kept(ntu_dir, tmp_path):
+    """A real file whose first 5 frames are made body-less still loads; those frames are zeros."""
+    src = ntu_dir / "skeletons" / "S003C001P015R001A034.skeleton"
+    lines = src.read_bytes().split(b"\r\n")
+    per_frame = 1 + 1 + 1 + 25  # body count, body info, joint count, 25 joints
+    damaged = [lines[0]] + [b"0"] * 5 + lines[1 + 5 * per_frame:]
+    path = tmp_path / src.name
+    path.write_bytes(b"\r\n".join(damaged))
+    original, s = ntu.read_skeleton(src), ntu.read_skeleton(path)
+    assert s.data.shape == original.data.shape
+    assert not s.data[:, :5].any()
+    np.testing.assert_array_equal(s.data[:, 5:], original.data[:, 5:])
+    assert list(s.extra["bodies_per_frame"][:6]) == [0, 0, 0, 0, 0, 1]
