@@ -1,0 +1,459 @@
+"""Set regenerated numbers beside the thesis's and write ``results/<profile>/REPORT.md``.
+
+Notebooks write the cells they regenerate in long format through
+:meth:`thesis_lib.outputs.Outputs.rows` to ``results/<profile>/regenerated/<notebook>.csv``
+(columns ``table,row,column,value,std,source,seeds,profile,revision,notebook``). This module
+reads all of them and, for every thesis table with regenerated cells, writes
+
+* ``tables/table_<id>.csv``: one line per cell, columns ``row, column, thesis, regenerated,
+  std, delta, source, seeds`` with ``delta = regenerated - thesis`` where both exist;
+* ``tables/table_<id>.md``: the same side by side for reading, headed by profile, revision and
+  data source, with a bold warning where the cells come from synthetic data (their deltas are
+  shown but are not comparable with the thesis);
+
+and ``REPORT.md``, which lists every thesis table of ``params/thesis_tables.yaml`` with its
+status (regenerated on real data / on synthetic data / partly real / not yet regenerated), the
+regenerated tables side by side, the executed notebooks and the figures.
+
+Nothing is dropped silently: a cell of an unknown table, or a column the thesis table does not
+have, is a warning in the report; a row the thesis does not have (an extra ablation) is kept and
+flagged "not in thesis". The output is a function of the regenerated files and the git revision
+only (no dates), so re-running it on the same results gives identical bytes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..config import PROFILES, check_profile, git_revision, results_dir
+from ..data.errors import DatasetFormatError
+from ..outputs import LONG_COLUMNS, SOURCES, atomic_write_bytes, markdown_table
+from .tables import ThesisTable, load_tables, table_sort_key
+
+CELL_COLUMNS = ("row", "column", "thesis", "regenerated", "std", "delta", "source", "seeds")
+STATUS_REAL = "regenerated on real data"
+STATUS_SYNTHETIC = "regenerated on synthetic data (not comparable)"
+STATUS_PARTLY_REAL = "partly real"
+STATUS_NONE = "not yet regenerated"
+STATUS_UNKNOWN = "not a thesis table"
+NOT_IN_THESIS = "not in thesis"
+NO_THESIS_VALUE = "thesis prints no value"
+SYNTHETIC_WARNING = ("**Warning: cells marked synthetic were computed on synthetic stand-in data, not on the "
+                     "thesis's datasets; their deltas are not comparable with the thesis.**")
+#: First line of every Markdown file this module writes, so a later run recognises its own files.
+MARKER = "<!-- written by thesis_lib.thesis.compare -->"
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".svg", ".pdf", ".gif")
+
+
+# -- reading ----------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class RegeneratedCell:
+    """One regenerated cell as a notebook wrote it, with where it was read from."""
+
+    table: str
+    row: str
+    column: str
+    value: float
+    std: float | None
+    source: str
+    seeds: str
+    profile: str
+    revision: str
+    notebook: str
+    origin: str  # "<file>:<line>"
+
+
+def _float(text: str, path: Path, where: str, what: str, optional: bool = False) -> float | None:
+    text = text.strip()
+    if optional and text == "":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise DatasetFormatError(path, where, f"{what} {text!r} is not a number") from None
+
+
+def read_regenerated(root: Path) -> list[RegeneratedCell]:
+    """All long-format cells under ``root/regenerated/*.csv``, files in name order.
+
+    A file without the long-format header, or a line with a non-numeric value or an unknown data
+    source, raises :class:`~thesis_lib.data.errors.DatasetFormatError` naming file and line.
+    """
+    cells = []
+    for path in sorted((root / "regenerated").glob("*.csv")):
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in LONG_COLUMNS if c not in (reader.fieldnames or [])]
+            if missing:
+                raise DatasetFormatError(path, "header", f"missing long-format columns {missing}; "
+                                                         f"expected {list(LONG_COLUMNS)}")
+            for line, rec in enumerate(reader, start=2):
+                where = f"line {line}"
+                if any(rec[c] is None for c in LONG_COLUMNS):
+                    raise DatasetFormatError(path, where, "fewer fields than the header")
+                if rec["source"] not in SOURCES:
+                    raise DatasetFormatError(path, where, f"source {rec['source']!r} is not one of {SOURCES}")
+                cells.append(RegeneratedCell(
+                    table=rec["table"].strip(), row=rec["row"], column=rec["column"],
+                    value=_float(rec["value"], path, where, "value"),
+                    std=_float(rec["std"], path, where, "std", optional=True),
+                    source=rec["source"], seeds=rec["seeds"].strip(), profile=rec["profile"],
+                    revision=rec["revision"], notebook=rec["notebook"], origin=f"{path.name}:{line}"))
+    return cells
+
+
+# -- comparing --------------------------------------------------------------------------------
+
+@dataclass
+class ComparedCell:
+    """One line of ``table_<id>.csv``: a thesis cell, a regenerated cell, or both."""
+
+    row: str
+    column: str
+    thesis: float | None
+    regenerated: RegeneratedCell | None
+    ours: bool = False
+    flags: tuple[str, ...] = ()
+
+    @property
+    def delta(self) -> float | None:
+        if self.thesis is None or self.regenerated is None:
+            return None
+        return self.regenerated.value - self.thesis
+
+
+@dataclass
+class TableComparison:
+    """A thesis table (or an unknown table id) and what was regenerated of it."""
+
+    id: str
+    table: ThesisTable | None
+    cells: list[ComparedCell] = field(default_factory=list)
+
+    @property
+    def regenerated(self) -> list[RegeneratedCell]:
+        return [c.regenerated for c in self.cells if c.regenerated is not None]
+
+    @property
+    def sources(self) -> set[str]:
+        return {r.source for r in self.regenerated}
+
+    @property
+    def status(self) -> str:
+        if self.table is None:
+            return STATUS_UNKNOWN
+        if not self.sources:
+            return STATUS_NONE
+        if self.sources == {"real"}:
+            return STATUS_REAL
+        if self.sources == {"synthetic"}:
+            return STATUS_SYNTHETIC
+        return STATUS_PARTLY_REAL
+
+    @property
+    def n_thesis_cells(self) -> int:
+        """Cells the thesis prints a number in."""
+        return 0 if self.table is None else sum(v is not None for _, _, v in self.table.cells())
+
+    @property
+    def n_regenerated_thesis_cells(self) -> int:
+        """Regenerated cells that have a printed thesis number to compare with."""
+        return sum(c.regenerated is not None and c.thesis is not None for c in self.cells)
+
+    @property
+    def n_no_thesis_value(self) -> int:
+        """Regenerated cells of the thesis grid where the thesis prints '-' or nothing."""
+        return sum(c.regenerated is not None and NO_THESIS_VALUE in c.flags for c in self.cells)
+
+    @property
+    def n_not_in_thesis(self) -> int:
+        """Regenerated cells outside the thesis grid (extra rows or columns, unknown tables)."""
+        return sum(c.regenerated is not None and c.thesis is None and NO_THESIS_VALUE not in c.flags
+                   for c in self.cells)
+
+    @property
+    def mean_abs_delta_real(self) -> float | None:
+        deltas = [abs(c.delta) for c in self.cells
+                  if c.delta is not None and c.regenerated.source == "real" and math.isfinite(c.delta)]
+        return sum(deltas) / len(deltas) if deltas else None
+
+    @property
+    def notebooks(self) -> list[str]:
+        return sorted({r.notebook for r in self.regenerated})
+
+    @property
+    def revisions(self) -> list[str]:
+        return sorted({r.revision for r in self.regenerated})
+
+    @property
+    def file_stem(self) -> str:
+        return table_file_stem(self.id)
+
+
+def table_file_stem(table_id: str) -> str:
+    """``table_3.4``; characters other than letters, digits, '.', '-' and '_' become '_'."""
+    return "table_" + re.sub(r"[^A-Za-z0-9._-]", "_", table_id)
+
+
+def _looks_like_fraction(table: ThesisTable, column: str, thesis: float | None, value: float) -> bool:
+    return table.unit(column) == "%" and thesis is not None and thesis > 1.5 and 0.0 <= value <= 1.0
+
+
+def build_comparisons(tables: dict[str, ThesisTable], regenerated: list[RegeneratedCell],
+                      profile: str) -> tuple[list[TableComparison], list[str]]:
+    """Match regenerated cells to thesis cells; returns one comparison per thesis table (in the
+    thesis's order) and per unknown table id, and the warnings."""
+    warnings: list[str] = []
+    by_cell: dict[tuple[str, str, str], RegeneratedCell] = {}
+    for cell in regenerated:
+        key = (cell.table, cell.row, cell.column)
+        if key in by_cell:
+            warnings.append(f"Table {cell.table}, row {cell.row!r}, column {cell.column!r}: regenerated twice "
+                            f"({by_cell[key].origin} and {cell.origin}); the later one ({cell.origin}) is used")
+        by_cell[key] = cell
+        if cell.profile != profile:
+            warnings.append(f"{cell.origin}: cell of profile {cell.profile!r} found under profile {profile!r}")
+        if not math.isfinite(cell.value):
+            warnings.append(f"{cell.origin}: Table {cell.table}, row {cell.row!r}, column {cell.column!r}: "
+                            f"value is {cell.value}")
+
+    ids = sorted(set(tables) | {c.table for c in by_cell.values()}, key=table_sort_key)
+    comparisons = []
+    for tid in ids:
+        table = tables.get(tid)
+        mine = [c for k, c in by_cell.items() if k[0] == tid]
+        comp = TableComparison(tid, table)
+        if table is None:
+            warnings.append(f"Table {tid} is not a thesis table (no such id in params/thesis_tables.yaml): "
+                            f"{len(mine)} cell(s) from {', '.join(sorted({c.notebook for c in mine}))} "
+                            f"are listed under it but compared with nothing")
+            comp.cells = [ComparedCell(c.row, c.column, None, c, flags=("unknown table",))
+                          for c in sorted(mine, key=lambda c: (c.row, c.column))]
+            comparisons.append(comp)
+            continue
+        # The thesis's cells in its order; a '-' cell only where something was regenerated for it.
+        for row, column, value in table.cells():
+            cell = by_cell.get((tid, row, column))
+            if value is None and cell is None:
+                continue
+            flags = []
+            if value is None:
+                flags.append(NO_THESIS_VALUE)
+            if cell is not None and _looks_like_fraction(table, column, value, cell.value):
+                warnings.append(f"Table {tid}, row {row!r}, column {column!r}: regenerated {cell.value:g} "
+                                f"looks like a fraction; the thesis table is in % ({value:g})")
+                flags.append("a fraction instead of %?")
+            comp.cells.append(ComparedCell(row, column, value, cell, ours=table.is_ours(row, column),
+                                           flags=tuple(flags)))
+        extras = sorted((c for c in mine if not table.has_cell(c.row, c.column)),
+                        key=lambda c: (c.row not in table.row_names, c.row, c.column))
+        for cell in extras:
+            flags = []
+            if cell.row not in table.row_names:
+                flags.append(NOT_IN_THESIS)
+                warnings.append(f"Table {tid}: row {cell.row!r} (column {cell.column!r}, {cell.origin}) is "
+                                f"{NOT_IN_THESIS}: kept and flagged")
+            if cell.column not in table.columns:
+                flags.append("column not in thesis")
+                warnings.append(f"Table {tid}: column {cell.column!r} (row {cell.row!r}, {cell.origin}) is not a "
+                                f"column of the thesis table; columns: {list(table.columns)}")
+            comp.cells.append(ComparedCell(cell.row, cell.column, None, cell, flags=tuple(flags)))
+        comparisons.append(comp)
+    return comparisons, warnings
+
+
+# -- writing ----------------------------------------------------------------------------------
+
+def _csv_number(x: float | None) -> str:
+    # 10 significant digits: full precision for any metric, without binary noise in deltas.
+    return "" if x is None else f"{x:.10g}"
+
+
+#: Units whose values are whole numbers: shown without a decimal point.
+WHOLE_UNITS = ("count", "px")
+
+
+def _md_number(x: float | None, unit: str = "") -> str:
+    if x is None:
+        return ""
+    if not math.isfinite(x):
+        return str(x)
+    if float(x).is_integer() and abs(x) < 1e15:
+        return str(int(x)) if unit in WHOLE_UNITS or abs(x) >= 1000 else f"{x:.1f}"
+    return f"{x:.1f}" if abs(x) >= 1000 else f"{x:.4g}"
+
+
+def table_csv(comp: TableComparison) -> str:
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CELL_COLUMNS)
+    for c in comp.cells:
+        r = c.regenerated
+        w.writerow([c.row, c.column, _csv_number(c.thesis), _csv_number(r.value if r else None),
+                    _csv_number(r.std if r else None), _csv_number(c.delta), r.source if r else "",
+                    r.seeds if r else ""])
+    return buf.getvalue()
+
+
+def _table_title(comp: TableComparison) -> str:
+    caption = comp.table.caption if comp.table else "(not a thesis table)"
+    return f"Table {comp.id}: {caption}"
+
+
+def table_markdown_body(comp: TableComparison, profile: str, heading: str = "#") -> str:
+    """The side-by-side Markdown of one table (used in its twin file and in REPORT.md)."""
+    t = comp.table
+    units = t.units if t else "?"
+    if t and t.column_units:
+        units += " (" + ", ".join(f"{k}: {v}" for k, v in t.column_units.items()) + ")"
+    sources = sorted(comp.sources)
+    lines = [f"{heading} {_table_title(comp)}", "",
+             f"Profile `{profile}` · revision {', '.join(f'`{r}`' for r in comp.revisions) or '—'} · "
+             f"data: {', '.join(sources) or '—'} · notebook: {', '.join(comp.notebooks) or '—'} · "
+             f"units: {units} · status: {comp.status}", ""]
+    if "synthetic" in sources:
+        lines += [SYNTHETIC_WARNING, ""]
+    if t is None:
+        lines += [f"**Table {comp.id} is not in params/thesis_tables.yaml: nothing to compare with.**", ""]
+    header = [t.row_header if t else "Row", "Column", "Thesis", "Regenerated", "Std", "Delta", "Source",
+              "Seeds", "Note"]
+    rows = []
+    for c in comp.cells:
+        r = c.regenerated
+        notes = (["ours"] if c.ours else []) + list(c.flags)
+        if r is not None and r.source == "synthetic" and c.delta is not None:
+            notes.append("not comparable")
+        unit = t.unit(c.column) if t else ""
+        rows.append([c.row, c.column, _md_number(c.thesis, unit), _md_number(r.value if r else None, unit),
+                     _md_number(r.std if r else None), _md_number(c.delta), r.source if r else "",
+                     r.seeds if r else "", ", ".join(notes)])
+    lines.append(markdown_table(header, rows).rstrip("\n"))
+    if t is not None and t.notes:
+        lines += ["", f"Transcription notes: {t.notes}"]
+    return "\n".join(lines) + "\n"
+
+
+def _rel_links(root: Path, folder: str, suffixes: tuple[str, ...] | None = None) -> list[str]:
+    base = root / folder
+    if not base.is_dir():
+        return []
+    found = sorted(p for p in base.rglob("*") if p.is_file()
+                   and not any(part.startswith(".") for part in p.relative_to(root).parts)
+                   and (suffixes is None or p.suffix.lower() in suffixes))
+    return [p.relative_to(root).as_posix() for p in found]
+
+
+def _is_own_file(path: Path) -> bool:
+    """Whether ``path`` was written by this module (so a later run may remove it when stale)."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            first = f.readline().rstrip("\n")
+    except (OSError, UnicodeDecodeError):
+        return False
+    return first == MARKER if path.suffix == ".md" else first == ",".join(CELL_COLUMNS)
+
+
+def report_markdown(comparisons: list[TableComparison], warnings: list[str], profile: str, root: Path,
+                    revision: str) -> str:
+    thesis = [c for c in comparisons if c.table is not None]
+    counts = {s: sum(c.status == s for c in thesis) for s in (STATUS_REAL, STATUS_SYNTHETIC, STATUS_PARTLY_REAL,
+                                                              STATUS_NONE)}
+    out = [f"# Regenerated results compared with the thesis (profile `{profile}`)", "",
+           f"- Profile: `{profile}`",
+           f"- Git revision: `{revision}`",
+           "- Thesis: R. Memmesheimer (2022), reference values transcribed in `params/thesis_tables.yaml`",
+           f"- Thesis tables: {len(thesis)} — {counts[STATUS_REAL]} {STATUS_REAL}, "
+           f"{counts[STATUS_SYNTHETIC]} on synthetic data, {counts[STATUS_PARTLY_REAL]} partly real, "
+           f"{counts[STATUS_NONE]} {STATUS_NONE}",
+           "",
+           "Delta = regenerated − thesis, in the table's units. Mean |delta| is taken over cells regenerated on "
+           "real data only: a number computed on synthetic data is never a reproduction, its delta is shown "
+           "but not comparable.", "",
+           "## Thesis tables", ""]
+    header = ["Table", "Caption", "Status", "Cells regenerated / total", "Mean abs delta (real)", "File", "Notebook"]
+    rows = []
+    for c in comparisons:
+        caption = c.table.caption if c.table else "(not a thesis table)"
+        cells = f"{c.n_regenerated_thesis_cells} / {c.n_thesis_cells}"
+        extra = ([f"+{c.n_no_thesis_value} where the thesis prints none"] if c.n_no_thesis_value else []) + \
+                ([f"+{c.n_not_in_thesis} {NOT_IN_THESIS}"] if c.n_not_in_thesis else [])
+        if extra:
+            cells += f" ({', '.join(extra)})"
+        link = f"[{c.file_stem}.md](tables/{c.file_stem}.md)" if c.regenerated else "—"
+        rows.append([c.id, caption, c.status, cells, _md_number(c.mean_abs_delta_real) or "—", link,
+                     ", ".join(c.notebooks) or "—"])
+    out += [markdown_table(header, rows).rstrip("\n"), "", "## Warnings", ""]
+    out += [f"- {w}" for w in warnings] or ["None."]
+    out += ["", "## Regenerated tables", ""]
+    regenerated = [c for c in comparisons if c.regenerated]
+    if not regenerated:
+        out += ["None yet.", ""]
+    for c in regenerated:
+        out += [table_markdown_body(c, profile, heading="###"), f"CSV: [tables/{c.file_stem}.csv](tables/{c.file_stem}.csv)", ""]
+    out += ["## Executed notebooks", ""]
+    nbs = _rel_links(root, "notebooks", (".ipynb",))
+    out += [f"- [{p}]({p})" + (" — **failed**" if p.endswith(".FAILED.ipynb") else "") for p in nbs] or ["None."]
+    out += ["", "## Figures", ""]
+    out += [f"- [{p}]({p})" for p in _rel_links(root, "figures", IMAGE_SUFFIXES)] or ["None."]
+    own = {f"tables/{c.file_stem}{ext}" for c in regenerated for ext in (".csv", ".md")}
+    others = [p for p in _rel_links(root, "tables", (".md",)) if p not in own]
+    out += ["", "## Other tables", ""]
+    out += [f"- [{p}]({p})" for p in others] or ["None."]
+    return "\n".join(out) + "\n"
+
+
+def compare(profile: str, base: str | Path | None = None, tables_path: str | Path | None = None) -> Path:
+    """Compare ``results/<profile>/regenerated/*.csv`` with the thesis; returns REPORT.md's path."""
+    check_profile(profile)
+    root = results_dir(profile, base)
+    tables = load_tables(tables_path)
+    comparisons, warnings = build_comparisons(tables, read_regenerated(root), profile)
+    written = set()
+    for comp in comparisons:
+        if not comp.regenerated:
+            continue
+        # Not Path.with_suffix: "table_3.4" would lose its ".4".
+        csv_path, md_path = (root / "tables" / f"{comp.file_stem}{ext}" for ext in (".csv", ".md"))
+        atomic_write_bytes(csv_path, table_csv(comp).encode())
+        atomic_write_bytes(md_path, (MARKER + "\n" + table_markdown_body(comp, profile)).encode())
+        written |= {csv_path, md_path}
+    # Tables no longer regenerated lose their old comparison files (only files this module wrote).
+    for path in sorted((root / "tables").glob("table_*")) if (root / "tables").is_dir() else []:
+        if path not in written and path.suffix in (".csv", ".md") and _is_own_file(path):
+            path.unlink()
+    report = root / "REPORT.md"
+    atomic_write_bytes(report, report_markdown(comparisons, warnings, profile, root, git_revision()).encode())
+    return report
+
+
+# -- command line -----------------------------------------------------------------------------
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.description = ("Compare the regenerated cells of a profile with the thesis tables: writes "
+                          "results/<profile>/tables/table_<id>.csv/.md and results/<profile>/REPORT.md.")
+    parser.add_argument("--profile", default="default", choices=PROFILES)
+    parser.add_argument("--results-base", default=None, help="read and write results/<profile>/ under this folder")
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        report = compare(args.profile, base=args.results_base)
+    except DatasetFormatError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(report)
+    return 0
+
+
+__all__ = ["compare", "build_comparisons", "read_regenerated", "RegeneratedCell", "TableComparison",
+           "ComparedCell", "CELL_COLUMNS", "STATUS_REAL", "STATUS_SYNTHETIC", "STATUS_PARTLY_REAL", "STATUS_NONE",
+           "STATUS_UNKNOWN", "NOT_IN_THESIS", "configure", "run"]
