@@ -49,12 +49,12 @@ tables:
       - {name: "UAV-Human [Li+21]", ours: false, values: [155, 119, null, 67428], text: {Splits: "Subject", Modalities: "RGB, Skl", Marks: "*,1"}}
       - {name: "ARIL [Wan+19a]", ours: false, values: [6, null, 16, 1394], text: {Splits: "80/20", Modalities: "Wi-Fi", Marks: "1"}}
       - {name: "Simitate [Mem+19a]", ours: true, values: [27, 8, null, 1938], text: {Splits: "80/20", Modalities: "RGB+D, MoCap", Marks: "1"}}
-      - {name: "Kinetics 400 [CZ17; YXL18]", ours: false, values: [400, null, null, 260000], text: {Splits: "92/8 (3)", Modalities: "RGB, Skl (3)", Marks: "*,1"}}
+      - {name: "Kinetics 400 [CZ17; YXL18]", ours: false, values: [400, null, null, 260000], text: {Splits: "92/8 ³", Modalities: "RGB, Skl ³", Marks: "*,1"}}
     notes: >-
       Caption shortened to its first sentence; the rest explains the marks: * experiments after
       the initial publication, 1 used for the CNN-based (Ch. 3), 2 for the GCN-based (Ch. 4)
-      approaches, (3) pose features pre-calculated in [YXL18]. The text shows the superscript 1 as
-      a garbled character (M-BM-9) for NTU RGB+D 120, ARIL and Simitate. Thousands separators are
+      approaches, ³ pose features pre-calculated in [YXL18]; printed as superscripts after the
+      dataset name ("UTD-MHAD ^{1,2}", "ARIL ¹") and kept in Marks. Thousands separators are
       commas ("114,480"), except Kinetics "260.000" (German separator) = 260000. Inconsistencies
       with the prose, recorded as printed: ARIL 1,394 samples here vs. "1398 CSI fingerprints"
       (1116 train / 278 test = 1394); Simitate 1,938 samples here vs. "1932 sequences containing
