@@ -71,9 +71,9 @@ def execute(nb: Path, profile: str, base: Path | None, data_root: str | None, pr
         params["data_root"] = data_root
     out = root / "notebooks" / nb.name
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.running")
+    tmp = out.with_name(f".running.{out.name}")
     try:
-        pm.execute_notebook(str(nb), str(tmp), parameters=params, kernel_name=KERNEL,
+        pm.execute_notebook(str(nb), str(tmp), parameters=params, kernel_name=KERNEL, language="python",
                             cwd=str(nb.parent), progress_bar=progress, log_output=False)
     except pm.PapermillExecutionError as e:
         tmp.replace(out.with_name(f"{nb.stem}.FAILED.ipynb"))
