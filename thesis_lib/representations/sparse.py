@@ -145,9 +145,12 @@ def rasterize(signals: np.ndarray, height: int, width: int, colors: np.ndarray, 
 
 def render(sample: Sample, *, height: int = 224, width: int = 224, thickness: int = 1,
            reduce: bool = True, ratio: float = 0.2, reference: str = "max_std",
-           gradient_start: float = 0.1, background: int = 255, normalise: str = "global") -> np.ndarray:
+           gradient_start: float = 0.1, background: int = 255, normalise: str = "global",
+           center: bool = False) -> np.ndarray:
     """The sparse representation of any sample as ``height x width x 3`` uint8 RGB.
 
+    ``center=True`` subtracts each signal's mean first (the public code's best variant did this
+    with per-axis offsets; the thesis text does not, so it is off by default).
     ``reduce``/``ratio``/``reference``: signal reduction (§3.3.1); ``normalise="global"`` scales all
     signals together (the thesis), ``"signal"`` each on its own (an ablation).
     """
@@ -156,4 +159,6 @@ def render(sample: Sample, *, height: int = 224, width: int = 224, thickness: in
     s = signal_matrix(sample)
     if reduce:
         s = reduce_signals(s, ratio, reference)
+    if center:
+        s = s - s.mean(axis=0, keepdims=True)
     return rasterize(s, height, width, signal_colors(s.shape[1]), thickness, background, gradient_start, normalise)
