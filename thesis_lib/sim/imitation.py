@@ -1,0 +1,226 @@
+"""The Simitate baseline (thesis Sec. 7.4.3): imitation by inverse kinematics, and the place task
+of the effect metric.
+
+**Placement and the reach mapping rule.** The thesis places the robots "in front of the table in
+a similar position as the RGB-D camera was placed". Here (:func:`place_robot`):
+
+1. the robot faces the demonstration along the camera's horizontal viewing direction ``u``
+   (the optical z axis projected on the floor), its base starting below the camera;
+2. a fixed arm (``mount="pedestal"``) is raised so that its shoulder is at the median height of
+   the trajectory (at most ``max_pedestal``); TIAGo stands on the floor and starts with its
+   torso lifted towards that height (within the joint's limits; IK may still move it);
+3. the base then moves along ``u`` by the signed distance ``d`` that keeps every inlier point
+   as close as possible to the comfortable distance ``rho * reach`` from the shoulder (the
+   workspace is a shell: points too close to the shoulder are as unreachable as points too
+   far): ``d = argmin_d max_i | |p_i - s(d)| - rho * reach |``, on a 1 mm grid. Inliers are
+   the points within ``median + 3 MAD`` of the trajectory's median point, so that keypoint
+   outliers (no depth) do not move the robot. The placement is computed once per sequence from
+   the keypoint estimate, and used for both KP and GT input ("the same initial setup");
+4. a target still outside the sphere of radius ``reach`` (the sampled workspace radius, see
+   :meth:`Robot.reach`) about the shoulder is moved radially onto it (:func:`clamp_to_reach`): the closest point the stretched arm could aim at.
+
+Rules 1-3 move the robot, never the trajectory, so the end effector is compared with the
+ground-truth hand in the world frame without alignment; rule 4 changes only unreachable targets.
+
+**Timing.** :func:`imitate` is driven by time stamps: at each control stamp (default: the input's
+own stamps) the robot is commanded to the most recent observation at or before that time
+(zero-order hold), IK warm-starts from the previous joints, and the end effector is recorded
+with that stamp. IK is iterated to convergence and its residual ``|FK(q) - target|`` is kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+from scipy.optimize import minimize_scalar
+
+from .robots import Robot
+from .scene import add_box, body_pose, build_testbed, direct_client, set_pose, TABLE_HEIGHT
+
+
+@dataclass(frozen=True)
+class Placement:
+    base_position: np.ndarray
+    base_yaw: float
+    shoulder: np.ndarray
+    reach: float  # workspace radius about the shoulder, used by rule 4
+    max_distance: float  # largest shoulder-to-inlier distance after placement
+    standoff: float  # d: metres moved from below the camera towards the demonstration
+    pedestal: float
+    n_inliers: int
+
+
+def robust_inliers(points: np.ndarray, k: float = 3.0) -> np.ndarray:
+    """Points within ``median + k * MAD`` of the component-wise median point."""
+    p = np.asarray(points, float)
+    d = np.linalg.norm(p - np.median(p, axis=0), axis=1)
+    mad = np.median(np.abs(d - np.median(d)))
+    return d <= np.median(d) + k * max(mad, 1e-6)
+
+
+def standoff_distance(points: np.ndarray, s0: np.ndarray, u: np.ndarray, preferred: float,
+                      step: float = 0.001) -> float:
+    """Rule 3: ``argmin_d max_i | |p_i - (s0 + d u)| - preferred |`` on a grid of ``step`` m."""
+    w = np.asarray(points, float) - s0
+    wu = w @ u
+    grid = np.arange(wu.min() - 2 * preferred, wu.max() + step, step)
+    dist = np.linalg.norm(w[None] - grid[:, None, None] * u, axis=2)  # (grid, points)
+    return float(grid[np.argmin(np.abs(dist - preferred).max(axis=1))])
+
+
+def place_robot(robot: Robot, camera_pose: np.ndarray, points: np.ndarray, rho: float = 0.6) -> Placement:
+    """Place ``robot`` by rules 1-3 of the module docstring and move its base there."""
+    u = np.array([camera_pose[0, 2], camera_pose[1, 2], 0.0])
+    if np.linalg.norm(u) < 1e-6:
+        raise ValueError("the camera looks straight down: no horizontal viewing direction")
+    u /= np.linalg.norm(u)
+    yaw = float(np.arctan2(u[1], u[0]))
+    pts = np.asarray(points, float)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    inl = robust_inliers(pts)
+    # shoulder offset in the base frame, measured with the base at the origin and yaw 0
+    robot.move_base(np.zeros(3), 0.0)
+    robot.set_joints(robot.rest)
+    s_base = robot.shoulder()
+    pedestal = 0.0
+    if robot.spec.lift_joint is not None:
+        j = robot.joint_index[robot.spec.lift_joint]
+        robot.rest[j] = float(np.clip(robot.rest[j] + np.median(pts[inl, 2]) - s_base[2], robot.lower[j], robot.upper[j]))
+        robot.set_joints(robot.rest)
+        s_base = robot.shoulder()
+    if robot.spec.mount == "pedestal":
+        pedestal = float(np.clip(np.median(pts[inl, 2]) - s_base[2], 0.0, robot.spec.max_pedestal))
+    c, s = np.cos(yaw), np.sin(yaw)
+    s_world = np.array([c * s_base[0] - s * s_base[1], s * s_base[0] + c * s_base[1], s_base[2]])
+    base0 = np.array([camera_pose[0, 3], camera_pose[1, 3], pedestal])
+    d = standoff_distance(pts[inl], base0 + s_world, u, rho * robot.reach())
+    base = base0 + d * u
+    robot.move_base(base, yaw)
+    shoulder = base + s_world
+    far = float(np.linalg.norm(pts[inl] - shoulder, axis=1).max())
+    return Placement(base, yaw, shoulder, robot.reach(), far, d, pedestal, int(inl.sum()))
+
+
+def clamp_to_reach(points: np.ndarray, shoulder: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rule 4: points further than ``radius`` from the shoulder moved radially onto the sphere.
+    Returns the mapped points and the mask of moved ones."""
+    p = np.asarray(points, float)
+    v = p - shoulder
+    dist = np.linalg.norm(v, axis=1)
+    far = dist > radius
+    out = p.copy()
+    out[far] = shoulder + v[far] * (radius / dist[far])[:, None]
+    return out, far
+
+
+@dataclass(frozen=True)
+class Imitation:
+    """The robot's execution: end-effector positions at the control stamps."""
+
+    stamps: np.ndarray
+    ee_positions: np.ndarray
+    targets: np.ndarray  # the commanded (mapped) targets
+    residuals: np.ndarray  # |FK(q) - target| after IK, metres
+    rounds: np.ndarray  # IK rounds used per step
+    clamped: np.ndarray  # targets moved by rule 4
+    joints: np.ndarray
+
+
+def hold_index(stamps: np.ndarray, control_stamps: np.ndarray) -> np.ndarray:
+    """Index of the most recent observation at or before each control stamp (-1 before the first)."""
+    return np.searchsorted(np.asarray(stamps), np.asarray(control_stamps), side="right") - 1
+
+
+def imitate(robot: Robot, stamps: np.ndarray, positions: np.ndarray, placement: Placement, *,
+            control_stamps: np.ndarray | None = None, iterations: int = 50, tolerance: float = 1e-4) -> Imitation:
+    """Follow a timestamped position trajectory with the end effector by iterated IK."""
+    stamps = np.asarray(stamps, float)
+    pos = np.asarray(positions, float)
+    ok = np.all(np.isfinite(pos), axis=1)
+    stamps, pos = stamps[ok], pos[ok]
+    control = stamps if control_stamps is None else np.asarray(control_stamps, float)
+    idx = hold_index(stamps, control)
+    keep = idx >= 0
+    control, idx = control[keep], idx[keep]
+    targets, clamped = clamp_to_reach(pos[idx], placement.shoulder, placement.reach)
+    q = robot.rest.copy()
+    ee = np.zeros((len(control), 3))
+    res = np.zeros(len(control))
+    rounds = np.zeros(len(control), int)
+    joints = np.zeros((len(control), len(q)))
+    for k, target in enumerate(targets):
+        q, res[k], rounds[k] = robot.solve_ik(target, iterations=iterations, tolerance=tolerance, q_start=q)
+        ee[k] = robot.ee_pose()[:3, 3]
+        joints[k] = q
+    return Imitation(control, ee, targets, res, rounds, clamped, joints)
+
+
+# -- the place task of the effect metric (Sec. 7.4.1, 7.4.3) ------------------------------------
+def _top_grasp(position) -> np.ndarray:
+    """A grasp pose above an object: tool z pointing down (x of the tool along world x)."""
+    T = np.eye(4)
+    T[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    T[:3, 3] = position
+    return T
+
+
+def place_task(spec, camera_pose: np.ndarray, *, seed: int = 0, n_surrounding: int = 3, iterations: int = 100,
+               tolerance: float = 1e-4, symmetric: bool = False) -> dict:
+    """Replicate a demonstrated end state: move one object to its goal pose on a table.
+
+    Synthetic scene (the real object poses of the place sequences are not available here): a
+    table in front of the camera, one active object and ``n_surrounding`` others at seeded random
+    poses on it, and a seeded goal pose (position and yaw) for the active object. As in the
+    thesis, the object is attached to the end effector (fixed grasp transform), IK drives the
+    end effector to the goal, and the final object pose is evaluated with the APE against the
+    goal and the RPE against the surrounding objects (:mod:`thesis_lib.metrics.trajectory`).
+    """
+    from scipy.spatial.transform import Rotation
+
+    from ..metrics.trajectory import effect_ape, effect_rpe
+
+    rng = np.random.default_rng(seed)
+    u = np.array([camera_pose[0, 2], camera_pose[1, 2], 0.0])
+    u /= np.linalg.norm(u)
+    table_xy = camera_pose[:2, 3] + 1.3 * u[:2]
+    half = np.array([0.03, 0.03, 0.05])
+    top = TABLE_HEIGHT + half[2]
+
+    def on_table(offset_xy, yaw):
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
+        T[:3, 3] = [table_xy[0] + offset_xy[0], table_xy[1] + offset_xy[1], top]
+        return T
+
+    start = on_table(rng.uniform(-0.25, 0.25, 2), rng.uniform(-np.pi, np.pi))
+    goal = on_table(rng.uniform(-0.25, 0.25, 2), rng.uniform(-np.pi, np.pi))
+    others = np.stack([on_table(rng.uniform(-0.35, 0.35, 2), rng.uniform(-np.pi, np.pi)) for _ in range(n_surrounding)])
+    with direct_client() as client:
+        bed = build_testbed(client, camera_pose, table_xy, float(np.arctan2(u[1], u[0])))
+        obj = add_box(client, start, half, (0.9, 0.5, 0.1, 1))
+        for k, T in enumerate(others):
+            bed.objects[f"surrounding_{k}"] = add_box(client, T, half, (0.2, 0.4, 0.8, 1))
+        robot = Robot(client, spec)
+        approach = np.array([start[:3, 3], goal[:3, 3], start[:3, 3] + [0, 0, 0.15], goal[:3, 3] + [0, 0, 0.15]])
+        placement = place_robot(robot, camera_pose, approach)
+        # grasp: the end effector above the object's top face, pointing down
+        grasp_target = _top_grasp(start[:3, 3] + [0, 0, half[2]])
+        quat = Rotation.from_matrix(grasp_target[:3, :3]).as_quat()
+        q, grasp_res, _ = robot.solve_ik(grasp_target[:3, 3], quat, iterations, tolerance)
+        T_grasp = np.linalg.inv(robot.ee_pose()) @ body_pose(client, obj)  # object in the tool frame
+        ee_goal = goal @ np.linalg.inv(T_grasp)
+        quat_goal = Rotation.from_matrix(ee_goal[:3, :3]).as_quat()
+        q, place_res, rounds = robot.solve_ik(ee_goal[:3, 3], quat_goal, iterations, tolerance, q_start=q)
+        final = robot.ee_pose() @ T_grasp
+        set_pose(client, obj, final)
+        final_read = body_pose(client, obj)
+    a = effect_ape(final_read, goal, symmetric)
+    r = effect_rpe(final_read, others, goal, others, symmetric)
+    return {"robot": spec.name, "seed": seed, "symmetric": symmetric,
+            "ape_translation_m": float(a.translation[0]), "ape_rotation_rad": float(a.rotation[0]),
+            "rpe_translation_mean_m": r.mean[0], "rpe_rotation_mean_rad": r.mean[1],
+            "rpe_sum_squared_translation": r.sum_squared[0], "rpe_sum_squared_rotation": r.sum_squared[1],
+            "grasp_ik_residual_m": grasp_res, "place_ik_residual_m": place_res, "ik_rounds": int(rounds),
+            "standoff_m": placement.standoff}
