@@ -124,22 +124,23 @@ def rasterize(signals: np.ndarray, height: int, width: int, colors: np.ndarray, 
     y = (1.0 - u) * (height - 1)  # row 0 is the top: high values are drawn high
     run_lo, run_hi = column_runs(y, width)  # W x N
     half = (thickness - 1) / 2.0
-    r0 = np.clip(np.floor(run_lo - half + 0.5), 0, height - 1).astype(np.int64).T  # N x W
-    r1 = np.clip(np.floor(run_hi + half + 0.5), 0, height - 1).astype(np.int64).T
+    r0 = np.clip(np.floor(run_lo - half + 0.5), 0, height - 1).astype(np.int32).T  # N x W
+    r1 = np.clip(np.floor(run_hi + half + 0.5), 0, height - 1).astype(np.int32).T
     lengths = (r1 - r0 + 1).ravel()
-    total = int(lengths.sum())
-    starts = np.repeat(r0.ravel(), lengths)
-    offset = np.arange(total) - np.repeat(np.cumsum(lengths) - lengths, lengths)
-    rows = starts + offset
-    cols = np.repeat(np.tile(np.arange(width), n), lengths)
-    sid = np.repeat(np.repeat(np.arange(n, dtype=np.int32), width), lengths)
+    # flat pixel index of every pixel of every run, signal-major: run start + k * width
+    first = np.cumsum(lengths) - lengths
+    base = (r0 * width + np.arange(width, dtype=np.int32)).ravel() - first * width
+    pix = np.repeat(base, lengths) + np.arange(int(lengths.sum()), dtype=np.int64) * width
+    sid = np.repeat(np.arange(n, dtype=np.int32), lengths.reshape(n, width).sum(axis=1))
     top = np.full(height * width, -1, dtype=np.int32)
-    np.maximum.at(top, rows * width + cols, sid)  # painter's order: the later signal wins
+    np.maximum.at(top, pix, sid)  # painter's order: the later signal wins
+    # colour look-up per (signal, column): white -> colour along time
+    w = gradient_start + (1.0 - gradient_start) * (np.arange(width) / max(width - 1, 1))
+    lut = np.rint(255.0 + (colors[:, None, :].astype(np.float32) - 255.0) * w[None, :, None].astype(np.float32))
+    lut = lut.astype(np.uint8).reshape(-1, 3)
     img = np.full((height * width, 3), background, dtype=np.uint8)
     drawn = np.flatnonzero(top >= 0)
-    w = gradient_start + (1.0 - gradient_start) * (np.arange(width) / max(width - 1, 1))
-    c = colors[top[drawn]].astype(np.float64)
-    img[drawn] = np.rint(255.0 + (c - 255.0) * w[drawn % width, None]).astype(np.uint8)
+    img[drawn] = lut[top[drawn] * width + drawn % width]
     return img.reshape(height, width, 3)
 
 
