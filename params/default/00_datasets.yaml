@@ -1,0 +1,1 @@
+synthetic_scale: 0.02
