@@ -224,3 +224,36 @@ def place_task(spec, camera_pose: np.ndarray, *, seed: int = 0, n_surrounding: i
             "rpe_sum_squared_translation": r.sum_squared[0], "rpe_sum_squared_rotation": r.sum_squared[1],
             "grasp_ik_residual_m": grasp_res, "place_ik_residual_m": place_res, "ik_rounds": int(rounds),
             "standoff_m": placement.standoff}
+
+
+# -- Table 7.3: one basic-motion sequence, one robot, KP and GT input --------------------------
+INPUTS = ("KP", "GT")
+
+
+def imitate_sequence(client: int, spec, sequence, *, inputs=INPUTS, iterations: int = 50, tolerance: float = 1e-4,
+                     max_dt: float = 0.02, alignments=("none", "se3"), rho: float = 0.6) -> dict:
+    """Imitate one Simitate sequence with one robot from the keypoint estimate (KP) and from the
+    ground-truth hand (GT); evaluate the end effector against the ground-truth hand.
+
+    The robot is placed once from the camera pose and the KP estimate (rules 1-3) and the same
+    placement serves both inputs. Returns ``{"placement": ..., "KP"/"GT": {"imitation",
+    "ape": {alignment: stats}, "residual": stats}}``; APE is the translation error (m) after
+    time association (``max_dt``) and the stated alignment.
+    """
+    from ..metrics.trajectory import Trajectory, evaluate, statistics
+
+    robot = Robot(client, spec)
+    placement = place_robot(robot, sequence.camera_pose, sequence.estimate.data, rho)
+    hand = sequence.hand
+    gt = Trajectory.from_positions(hand.extra["stamps"], hand.data[:, :3], name="hand")
+    out = {"robot": spec.name, "sequence": sequence.name, "placement": placement}
+    sources = {"KP": sequence.estimate, "GT": hand}
+    for name in inputs:
+        src = sources[name]
+        im = imitate(robot, src.extra["stamps"], src.data[:, :3], placement, iterations=iterations, tolerance=tolerance)
+        ee = Trajectory.from_positions(im.stamps, im.ee_positions, name=f"{spec.name} end effector")
+        out[name] = {"imitation": im, "residual": statistics(im.residuals),
+                     "ape": {al: evaluate(gt, ee, alignment=al, max_dt=max_dt, metrics=("ape", "rpe"))
+                             for al in alignments}}
+    pb.removeBody(robot.body, physicsClientId=client)
+    return out
