@@ -1,0 +1,6 @@
+# all five basic motions, TIAGo and Panda (Sawyer stand-in), IK to convergence
+sequences: null
+robots: [tiago, panda]
+ik_iterations: 50
+ik_tolerance: 0.0001
+place_seeds: 5
