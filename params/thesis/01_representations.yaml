@@ -1,0 +1,5 @@
+# thesis: the public code's 500 x 500 sparse images; speed run with more inputs
+seed: 0
+sparse_size: 500
+run_benchmark: true
+benchmark_samples: 50
