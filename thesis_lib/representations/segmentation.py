@@ -26,7 +26,9 @@ Coordinate encoding:
   image are stacked ("k x RGB"). ``sparse`` draws the selected features as signals with the sparse
   representation of §3.3.3 (:mod:`.sparse`) at ``sparse_height`` (420 px in Table 6.5).
   Each feature is scaled to [0, 255] separately (over the whole sequence), "as the range of values
-  for angles differ from that of positions or velocities".
+  for angles differ from that of positions or velocities". We use min-max scaling per feature;
+  Fig. 6.3's remark that the hip rows are black under nP (value 0) holds only where 0 is the
+  feature's minimum, so the thesis's code may have scaled differently (not documented).
 
 Joint order ``file`` (Kinect v2 ids) or ``tssi``. Second skeleton: ``none`` (the first only, the
 thesis's default), ``both`` (the second skeleton's image stacked below; black where there is no
