@@ -71,8 +71,8 @@ class SyntheticCSIDataset(SyntheticDataset):
         self.freqs = spec.carrier_hz + k * SUBCARRIER_SPACING_HZ
         self._locations: dict[int, tuple] = {}
 
-    def location(self, setup: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(tx, rx, static channel per subcarrier) of a location."""
+    def location(self, setup: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """(tx, rx, static channel per subcarrier, the person's heading) of a location."""
         if setup not in self._locations:
             r = np.random.default_rng([self.seed, STREAM_SETUP, setup])
             tx = np.array([r.uniform(-2.5, -1.0), r.uniform(0.8, 1.5), r.uniform(-1.0, 1.0)])
@@ -82,26 +82,30 @@ class SyntheticCSIDataset(SyntheticDataset):
             gains = np.concatenate([[1.0], r.uniform(0.1, 0.6, self.spec.n_static_paths - 1)]) \
                 * np.exp(2j * np.pi * r.random(self.spec.n_static_paths))
             static = (gains * np.exp(-2j * np.pi * np.outer(self.freqs, delays))).sum(axis=1)
-            self._locations[setup] = (tx, rx, static)
+            facing = r.choice([-1.0, 1.0]) * r.uniform(np.radians(30), np.radians(60))
+            self._locations[setup] = (tx, rx, static, facing)
         return self._locations[setup]
 
     def _make(self, i: int, cells: dict) -> Sample:
         spec, r = self.spec, self.rng(i)
-        tx, rx, static = self.location(cells["setup"])
+        tx, rx, static, facing = self.location(cells["setup"])
         t = np.linspace(0.0, 1.0, spec.n_frames)
         start, length = r.uniform(0.05, 0.25), r.uniform(0.5, 0.7)
         # asymmetric speed profile (quick start, slow finish), so "up" is not "down" played backwards
         s = np.clip((t - start) / length, 0.0, 1.0) ** r.uniform(0.55, 0.8)
-        size = r.uniform(0.25, 0.45)
+        size = r.uniform(0.3, 0.5)
         person = np.array([r.uniform(-0.5, 0.5), 0.0, r.uniform(0.5, 1.5)])  # in front of the tx-rx line
-        heading = r.normal(0, np.radians(20))
+        # the person faces the receiver side at an angle, so strokes change the path length
+        heading = facing + r.normal(0, np.radians(10))
         right = np.array([np.cos(heading), 0.0, np.sin(heading)])
         path = _gesture_path(spec.gestures[cells["label"]], s) * size
         hand = person + np.array([0.0, 1.1, 0.0]) + path[:, :1] * right + path[:, 1:] * np.array([0.0, 1.0, 0.0])
         hand = hand + 0.01 * np.cumsum(r.standard_normal((spec.n_frames, 3)), axis=0) / np.sqrt(spec.n_frames)
         d = np.linalg.norm(hand - tx, axis=1) + np.linalg.norm(hand - rx, axis=1)
         los = np.linalg.norm(rx - tx)
-        strength = r.uniform(0.2, 0.4) * np.exp(-(d - los) / 1.5)  # weaker the longer the detour
+        # the hand reflects more the more of the palm faces the link: up and right raise it
+        exposure = 1.0 + 0.7 * np.tanh(3.0 * (path @ np.array([0.45, 0.9])))
+        strength = r.uniform(0.2, 0.4) * exposure * np.exp(-(d - los) / 1.5)  # weaker the longer the detour
         body = r.uniform(0.1, 0.3) * np.exp(-2j * np.pi * np.outer(np.full(spec.n_frames, 2 * person[2]), self.freqs)
                                             / SPEED_OF_LIGHT)  # the still body: one more static-ish path
         dynamic = strength[:, None] * np.exp(-2j * np.pi * np.outer(d, self.freqs) / SPEED_OF_LIGHT)
