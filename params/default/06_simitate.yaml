@@ -1,4 +1,5 @@
 # all five basic motions, TIAGo and Panda (Sawyer stand-in), IK to convergence
+profile: default
 sequences: null
 robots: [tiago, panda]
 ik_iterations: 50

@@ -1,4 +1,5 @@
 # the thesis protocol: first sequence of each basic motion, two robots (Panda for Sawyer unless
+profile: thesis
 # sawyer_urdf is given), IK to convergence; CPU-bound (PyBullet), no GPU needed
 sequences: null
 robots: [tiago, panda]

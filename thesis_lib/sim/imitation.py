@@ -250,9 +250,10 @@ def imitate_sequence(client: int, spec, sequence, *, inputs=INPUTS, iterations: 
     sources = {"KP": sequence.estimate, "GT": hand}
     for name in inputs:
         src = sources[name]
+        failures = robot.ik_failures
         im = imitate(robot, src.extra["stamps"], src.data[:, :3], placement, iterations=iterations, tolerance=tolerance)
         ee = Trajectory.from_positions(im.stamps, im.ee_positions, name=f"{spec.name} end effector")
-        out[name] = {"imitation": im, "residual": statistics(im.residuals),
+        out[name] = {"imitation": im, "residual": statistics(im.residuals), "ik_failures": robot.ik_failures - failures,
                      "ape": {al: evaluate(gt, ee, alignment=al, max_dt=max_dt, metrics=("ape", "rpe"))
                              for al in alignments}}
     pb.removeBody(robot.body, physicsClientId=client)

@@ -14,6 +14,7 @@ iterated inverse kinematics with its residual, the shoulder position and the rea
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 import tempfile
 from dataclasses import dataclass, field
@@ -61,9 +62,14 @@ def tiago_urdf(variant: str = "tiago") -> str:
     share = _example_robot_data_share()
     src = share / "example-robot-data" / "robots" / "tiago_description" / "robots" / f"{variant}.urdf"
     text = src.read_text().replace("package://", f"{share.as_posix()}/")
-    out = Path(tempfile.gettempdir()) / f"thesis_lib_{variant}_{os.getuid() if hasattr(os, 'getuid') else 0}.urdf"
-    if not out.exists() or out.read_text() != text:
-        out.write_text(text)
+    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+    out = Path(tempfile.gettempdir()) / f"thesis_lib_{variant}_{digest}.urdf"
+    if not out.exists():
+        # write-then-rename, so a concurrent process never loads a half-written URDF
+        fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=".urdf.tmp")
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, out)
     return str(out)
 
 
@@ -136,6 +142,7 @@ class Robot:
         self.arm = np.array([self.joint_index[j] for j in spec.arm_joints])
         self.ee = self.link_index[spec.ee_link]
         self.rest = np.zeros(n)
+        self.ik_failures = 0  # solver calls that failed (counted, not hidden)
         for name, value in spec.rest.items():
             self.rest[self.joint_index[name]] = value
         self.set_joints(self.rest)
@@ -230,7 +237,14 @@ class Robot:
                           maxNumIterations=20, residualThreshold=tolerance * 0.1, physicsClientId=self.client)
             if orientation_xyzw is not None:
                 kwargs["targetOrientation"] = [float(v) for v in orientation_xyzw]
-            sol = np.asarray(pb.calculateInverseKinematics(self.body, self.ee, target, **kwargs))
+            try:
+                sol = np.asarray(pb.calculateInverseKinematics(self.body, self.ee, target, **kwargs))
+            except pb.error:  # the solver reports failure (e.g. a singular step): keep the best so far
+                self.ik_failures += 1
+                break
+            if not np.all(np.isfinite(sol)):
+                self.ik_failures += 1
+                break
             q_new = q.copy()
             q_new[mov] = sol
             q_arm = np.clip(q_new[self.arm], self.lower[self.arm], self.upper[self.arm])
