@@ -43,6 +43,9 @@ from ..models.cnn import describe_init, efficientnet
 IMAGENET_MEAN = np.array([0.485, 0.456, 0.406], dtype=np.float32)
 IMAGENET_STD = np.array([0.229, 0.224, 0.225], dtype=np.float32)
 
+#: Optimizers: the thesis' SGD with momentum, and Adam for short CPU runs from random init.
+OPTIMIZERS = ("sgd", "adam")
+
 #: An AIS augmentation: (uint8 H x W x 3 image, numpy Generator) -> uint8 H x W x 3 image.
 Augment = Callable[[np.ndarray, np.random.Generator], np.ndarray]
 
@@ -53,6 +56,7 @@ class TrainConfig:
 
     max_epochs: int = 300
     min_epochs: int = 150
+    optimizer: str = "sgd"  # thesis: SGD; "adam" is a documented CPU-profile deviation
     lr: float = 0.1
     momentum: float = 0.9
     weight_decay: float = 0.0
@@ -77,6 +81,8 @@ class TrainConfig:
     def __post_init__(self):
         if self.selection not in ("val", "last"):
             raise ValueError("selection must be 'val' or 'last'")
+        if self.optimizer not in OPTIMIZERS:
+            raise ValueError(f"optimizer must be one of {OPTIMIZERS}")
         if self.min_epochs > self.max_epochs:
             raise ValueError("min_epochs > max_epochs")
 
@@ -112,7 +118,8 @@ class SignalImageDataset(Dataset):
     """Items ``(image float32 3 x H x W, label, dataset index)`` of the selected indices.
 
     ``images[i]`` must return an H x W x 3 uint8 array (a ``RepresentationCache`` entry or a
-    numpy array). Images are resized to ``image_size`` (if given; bilinear), optionally
+    numpy array). Images are resized to ``image_size`` (if given; nearest-neighbour, so each
+    signal row of a dense image stays one colour band), optionally
     augmented, scaled to [0, 1] and normalised with the ImageNet statistics.
 
     The AIS generator of a sample is seeded from torch's RNG of the loading process, which
@@ -140,7 +147,7 @@ class SignalImageDataset(Dataset):
         if img.ndim != 3 or img.shape[2] != 3 or img.dtype != np.uint8:
             raise ValueError(f"image {idx}: expected H x W x 3 uint8, got {img.shape} {img.dtype}")
         if self.image_size is not None and img.shape[:2] != tuple(self.image_size):
-            img = cv2.resize(img, (self.image_size[1], self.image_size[0]), interpolation=cv2.INTER_LINEAR)
+            img = cv2.resize(img, (self.image_size[1], self.image_size[0]), interpolation=cv2.INTER_NEAREST)
         if self.augment is not None:
             rng = np.random.default_rng(int(torch.randint(0, 2**62, ()).item()))
             img = self.augment(img, rng)
@@ -204,7 +211,7 @@ class SignalImageClassifier(L.LightningModule):
     """
 
     def __init__(self, num_classes: int, *, arch: str = "efficientnet_b2", weights_path: str | None = None,
-                 dropout: float | None = None, lr: float = 0.1, momentum: float = 0.9, weight_decay: float = 0.0,
+                 dropout: float | None = None, optimizer: str = "sgd", lr: float = 0.1, momentum: float = 0.9, weight_decay: float = 0.0,
                  lr_step_epochs: int = 30, lr_gamma: float = 0.1, model: nn.Module | None = None):
         super().__init__()
         self.save_hyperparameters(ignore=["model"])
@@ -259,7 +266,10 @@ class SignalImageClassifier(L.LightningModule):
 
     def configure_optimizers(self):
         hp = self.hparams
-        opt = torch.optim.SGD(self.parameters(), lr=hp.lr, momentum=hp.momentum, weight_decay=hp.weight_decay)
+        if hp.optimizer == "adam":
+            opt = torch.optim.Adam(self.parameters(), lr=hp.lr, weight_decay=hp.weight_decay)
+        else:
+            opt = torch.optim.SGD(self.parameters(), lr=hp.lr, momentum=hp.momentum, weight_decay=hp.weight_decay)
         sched = torch.optim.lr_scheduler.StepLR(opt, step_size=hp.lr_step_epochs, gamma=hp.lr_gamma)
         return {"optimizer": opt, "lr_scheduler": {"scheduler": sched, "interval": "epoch"}}
 
@@ -322,7 +332,7 @@ def fit_and_test(datamodule: SignalImageDataModule, config: TrainConfig, *, log_
         raise ValueError("selection='val' needs a validation split carved from the training data")
     L.seed_everything(config.seed, workers=True, verbose=False)
     module = SignalImageClassifier(num_classes, arch=config.arch, weights_path=config.weights_path,
-                                   dropout=config.dropout, lr=config.lr, momentum=config.momentum,
+                                   dropout=config.dropout, optimizer=config.optimizer, lr=config.lr, momentum=config.momentum,
                                    weight_decay=config.weight_decay, lr_step_epochs=config.lr_step_epochs,
                                    lr_gamma=config.lr_gamma, model=model)
     log_dir = Path(log_dir)
