@@ -360,3 +360,20 @@ def test_generation_speed():
     ms_pair = (time.perf_counter() - t) / 50 * 1e3
     print(f"\nsynthetic skeleton (2 x 100 x 25 x 3): {ms:.2f} ms/sample; UTD-like skeleton+IMU pair: {ms_pair:.2f} ms")
     assert ms < 20.0 and ms_pair < 60.0  # generous: the target is < 2 ms on an idle core
+
+
+def test_simitate_sequence_is_synthetic_and_runs_through_the_metrics():
+    from thesis_lib.data.synthetic import simitate_sequence
+    from thesis_lib.metrics import trajectory as M
+
+    a, b = simitate_sequence("heart", seed=1), simitate_sequence("heart", seed=1)
+    assert a.hand.is_synthetic and a.estimate.is_synthetic
+    np.testing.assert_array_equal(a.estimate.data, b.estimate.data)
+    assert not np.array_equal(a.estimate.data, simitate_sequence("heart", seed=2).estimate.data)
+    gt = M.Trajectory(a.hand.extra["stamps"], M.se3_from_pq(a.hand.data[:, :3], a.hand.data[:, 3:]))
+    stamps = a.estimate.extra["stamps"]
+    assert gt.stamps[0] <= stamps[0] and stamps[-1] <= gt.stamps[-1]
+    # keypoint noise is 2 cm, outliers lie further along the viewing ray: the median error is small
+    hand_at_kp = np.column_stack([np.interp(stamps, gt.stamps, gt.poses[:, k, 3]) for k in range(3)])
+    err = np.linalg.norm(a.estimate.data - hand_at_kp, axis=1)
+    assert 0.01 < np.median(err) < 0.06 and err.max() > 0.2

@@ -19,6 +19,8 @@ Generators (each a lazy, indexable, iterable dataset; item ``i`` depends only on
   :class:`SyntheticMultimodalDataset`, both modalities of index ``i`` at once (:mod:`.inertial`);
 * :class:`SyntheticCSIDataset` - 52-subcarrier Wi-Fi CSI amplitudes of six hand gestures (:mod:`.csi`);
 * :class:`SyntheticMocapDataset` - 120 Hz hand and object trajectories of manipulation scripts (:mod:`.mocap`);
+* :func:`simitate_sequence` - a Simitate basic-motion demonstration: hand path and noisy keypoint
+  estimates with depth outliers (:mod:`.demonstration`);
 * :class:`SyntheticUntrimmedDataset` - long two-person sequences with (label, start, end,
   confidence) segments (:mod:`.untrimmed`).
 
@@ -33,6 +35,7 @@ Generation speed (one core, numpy): see ``tests/data/test_synthetic.py::test_gen
 """
 
 from .base import MetaGrid, SyntheticDataset
+from .demonstration import simitate_sequence
 from .csi import GESTURES, CSISpec, SyntheticCSIDataset
 from .inertial import (CHANNELS as INERTIAL_CHANNELS, SITES, SyntheticInertialDataset, SyntheticMultimodalDataset,
                        inertial_from_trajectory)
@@ -44,6 +47,7 @@ from .skeleton import Performance, SkeletonSpec, Subject, SyntheticSkeletonDatas
 from .untrimmed import SyntheticUntrimmedDataset, UntrimmedSpec
 
 __all__ = [
+    "simitate_sequence",
     "MetaGrid", "SyntheticDataset", "SkeletonSpec", "SyntheticSkeletonDataset", "Subject", "View", "Performance",
     "SyntheticInertialDataset", "SyntheticMultimodalDataset", "inertial_from_trajectory", "INERTIAL_CHANNELS", "SITES",
     "CSISpec", "SyntheticCSIDataset", "GESTURES", "MocapSpec", "SyntheticMocapDataset", "MOCAP_CHANNELS",
