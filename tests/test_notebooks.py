@@ -25,3 +25,13 @@ def test_notebook_runs_in_smoke_profile(nb, tmp_path):
     rg.regenerate("smoke", only=[nb.stem], base=tmp_path, force=True, progress=False)
     assert (tmp_path / "smoke" / "notebooks" / nb.name).exists()
     assert (tmp_path / "smoke" / "REPORT.md").exists()
+
+
+@pytest.mark.parametrize("profile", ["smoke", "default", "thesis"])
+@pytest.mark.parametrize("nb", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_every_notebook_has_parameters_for_every_profile(nb, profile):
+    # So plain `papermill -f params/<profile>/<nb>.yaml` runs the profile it names.
+    from thesis_lib.config import load_params, params_path
+
+    assert params_path(profile, nb.stem).exists(), f"missing {params_path(profile, nb.stem)}"
+    assert load_params(profile, nb.stem).get("profile") == profile

@@ -1,1 +1,2 @@
+profile: default
 synthetic_scale: 0.02

@@ -1,1 +1,2 @@
+profile: smoke
 synthetic_scale: 0.005

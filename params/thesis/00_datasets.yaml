@@ -1,1 +1,2 @@
+profile: thesis
 synthetic_scale: 1.0

@@ -1,6 +1,6 @@
-# the thesis protocol: first sequence of each basic motion, two robots (Panda for Sawyer unless
+# The thesis protocol: every basic motion, two robots (Panda for Sawyer unless sawyer_urdf is
+# given), IK to convergence. CPU-bound (PyBullet); no GPU needed.
 profile: thesis
-# sawyer_urdf is given), IK to convergence; CPU-bound (PyBullet), no GPU needed
 sequences: null
 robots: [tiago, panda]
 ik_iterations: 100
