@@ -185,13 +185,15 @@ class SignalImageDataModule(L.LightningDataModule):
         return SignalImageDataset(self.images, self.labels, idx, image_size=self.image_size,
                                   augment=augment, normalize=self.normalize)
 
-    def _loader(self, ds: Dataset, shuffle: bool) -> DataLoader:
+    def _loader(self, ds: Dataset, shuffle: bool, drop_last: bool = False) -> DataLoader:
         return DataLoader(ds, batch_size=self.batch_size, shuffle=shuffle, num_workers=self.num_workers,
                           persistent_workers=self.num_workers > 0, pin_memory=torch.cuda.is_available(),
-                          drop_last=False)
+                          drop_last=drop_last)
 
     def train_dataloader(self) -> DataLoader:
-        return self._loader(self._dataset(self.train_idx, self.augment), shuffle=True)
+        # a final training batch of one sample would break batch-norm; only then is it dropped
+        ds = self._dataset(self.train_idx, self.augment)
+        return self._loader(ds, shuffle=True, drop_last=len(ds) % self.batch_size == 1)
 
     def val_dataloader(self) -> DataLoader:
         return self._loader(self._dataset(self.val_idx), shuffle=False)
