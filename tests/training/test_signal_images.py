@@ -1,22 +1,19 @@
 import numpy as np
 import pytest
-import yaml
-
-from thesis_lib.config import REPO_ROOT
+from thesis_lib.thesis.tables import load_tables
 from thesis_lib.training import protocols
 from thesis_lib.training import signal_images as si
 
 
 def test_every_row_name_is_a_thesis_row():
-    tables = yaml.safe_load(open(REPO_ROOT / "params" / "thesis_tables.yaml"))["tables"]
+    tables = load_tables()
     for table, specs in si.TABLE_ROWS.items():
-        names = {r["name"] for r in tables[table]["rows"]}
-        assert {s.row for s in specs} <= names, table
+        assert {s.row for s in specs} <= set(tables[table].row_names), table
         for column in si.TABLE_COLUMNS.get(table, {}):
-            assert column in tables[table]["columns"]
+            assert column in tables[table].columns
     assert len(si.UTD_MHAD_ROWS) == 12 and len({s.row for s in si.UTD_MHAD_ROWS}) == 12
     for (row, column), _ in si.SUMMARY_3_11.items():
-        assert column in tables["3.11"]["columns"] and row in {r["name"] for r in tables["3.11"]["rows"]}
+        assert tables["3.11"].has_cell(row, column)
 
 
 def test_thesis_config_and_cpu_scaling():
