@@ -10,6 +10,7 @@ lr: 0.001
 lr_step_epochs: 1
 batch_size: 40
 selection: last
+recalibrate_bn: true
 utd_per_class: 2
 ais: true
 tables: ["3.3", "3.5", "3.6", "3.7", "3.8", "3.9", "3.10"]

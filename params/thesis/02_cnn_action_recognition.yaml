@@ -13,6 +13,7 @@ lr: 0.1
 lr_step_epochs: null
 batch_size: 40
 selection: val
+recalibrate_bn: false
 val_fraction: 0.25
 early_stopping_patience: 30
 utd_per_class: null

@@ -78,8 +78,8 @@ class _FitEnd:
         self.cb = CB()
 
 
-@pytest.mark.parametrize("selection", ["val", "last"])
-def test_test_split_is_read_once_and_only_after_training(tmp_path, selection):
+@pytest.mark.parametrize("selection,recalibrate", [("val", True), ("last", False)])
+def test_test_split_is_read_once_and_only_after_training(tmp_path, selection, recalibrate):
     imgs, y = colour_images(8)
     idx = np.arange(len(y))
     test = idx[idx % 4 == 0]
@@ -97,7 +97,8 @@ def test_test_split_is_read_once_and_only_after_training(tmp_path, selection):
             return super().test_dataloader()
 
     dm = GuardedDM(_Spy(imgs, test, events), y, fit, val, test, batch_size=8, num_workers=0)
-    cfg = TrainConfig(**{**FAST.__dict__, "selection": selection, "early_stopping_patience": 1 if selection == "val" else None})
+    cfg = TrainConfig(**{**FAST.__dict__, "selection": selection, "recalibrate_bn": recalibrate,
+                         "early_stopping_patience": 1 if selection == "val" else None})
     res = fit_and_test(dm, cfg, log_dir=tmp_path, run_name=selection, num_classes=3, model=tiny_net(3),
                        callbacks=[_FitEnd(events).cb])
     names = [e[0] for e in events]
@@ -154,3 +155,21 @@ def test_carve_validation_by_group_and_stratified():
 def test_mean_std():
     assert mean_std([1.0, 2.0, 3.0]) == (2.0, 1.0)
     assert mean_std([0.5]) == (0.5, 0.0)
+
+
+def test_recalibrated_batchnorm_statistics_are_those_of_the_training_split(tmp_path):
+    import torch
+
+    imgs, y = colour_images(6)
+    idx = np.arange(len(y))
+    train, test = idx[idx % 3 != 0], idx[idx % 3 == 0]
+    net = tiny_net(3)
+    cfg = TrainConfig(**{**FAST.__dict__, "recalibrate_bn": True})
+    res = fit_and_test(_dm(imgs, y, train, [], test), cfg, log_dir=tmp_path, run_name="bn", num_classes=3, model=net)
+    assert "batch-norm statistics recomputed" in res.selection
+    x = torch.stack([SignalImageDataset(imgs, y, train)[i][0] for i in range(len(train))])
+    with torch.no_grad():
+        conv = net[0](x)
+    # update_bn uses a cumulative average over batches (of 8, 8, 2 images): compare batch-weighted
+    means = [conv[b:b + 8].mean(dim=(0, 2, 3)) for b in range(0, len(x), 8)]
+    np.testing.assert_allclose(net[1].running_mean.numpy(), torch.stack(means).mean(0).numpy(), rtol=1e-4, atol=1e-5)

@@ -77,6 +77,11 @@ class TrainConfig:
     num_workers: int = 2
     seed: int = 0
     deterministic: bool = False
+    # Recompute batch-norm statistics on the (un-augmented) training split after training,
+    # before testing ("precise BN"; torch.optim.swa_utils.update_bn). Not in the thesis; needed
+    # for short CPU runs, whose running statistics lag the weights (measured on UTD-MHAD dense
+    # skeleton, 8 epochs: test accuracy 3.7 % with the running statistics, 25.6 % recalibrated).
+    recalibrate_bn: bool = False
 
     def __post_init__(self):
         if self.selection not in ("val", "last"):
@@ -194,6 +199,10 @@ class SignalImageDataModule(L.LightningDataModule):
         # a final training batch of one sample would break batch-norm; only then is it dropped
         ds = self._dataset(self.train_idx, self.augment)
         return self._loader(ds, shuffle=True, drop_last=len(ds) % self.batch_size == 1)
+
+    def train_eval_dataloader(self) -> DataLoader:
+        """The training split without augmentation, in order (batch-norm recalibration)."""
+        return self._loader(self._dataset(self.train_idx), shuffle=False)
 
     def val_dataloader(self) -> DataLoader:
         return self._loader(self._dataset(self.val_idx), shuffle=False)
@@ -364,12 +373,20 @@ def fit_and_test(datamodule: SignalImageDataModule, config: TrainConfig, *, log_
     if use_val:
         best = ckpt.best_model_path
         selected_epoch = int(Path(best).stem.split("epoch=")[-1]) if best else epochs_trained - 1
-        trainer.test(module, datamodule=datamodule, ckpt_path=best or None, verbose=False, weights_only=True)
+        if best:
+            module.load_state_dict(torch.load(best, map_location=module.device, weights_only=True)["state_dict"])
         selection = f"best validation accuracy (epoch {selected_epoch + 1} of {epochs_trained})"
     else:
         selected_epoch = epochs_trained - 1
-        trainer.test(module, datamodule=datamodule, verbose=False)
         selection = f"final epoch ({epochs_trained})"
+    if config.recalibrate_bn:
+        from torch.optim.swa_utils import update_bn
+
+        # training data only; every rank sees the whole split, so the statistics agree across ranks
+        update_bn(datamodule.train_eval_dataloader(), module.net, device=module.device)
+        selection += ", batch-norm statistics recomputed on the training split"
+    # the one and only evaluation of the test split
+    trainer.test(module, datamodule=datamodule, verbose=False)
     out = module.test_outputs
     metrics = classification_metrics(out["labels"], out["scores"], num_classes, top_k=5)
     result = RunResult(metrics=metrics, confusion=confusion_matrix(out["labels"], out["scores"], num_classes),
