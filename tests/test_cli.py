@@ -29,3 +29,14 @@ def test_every_command_has_help(command):
 def test_unknown_command_is_refused():
     r = _run("frobnicate")
     assert r.returncode == 2 and "invalid choice" in r.stderr
+
+
+def test_benchmark_representations_prints_the_json_the_issue_asks_for():
+    import json
+
+    r = _run("benchmark", "representations", "--samples", "2", "--matplotlib-samples", "1", "--min-seconds", "0.01")
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    assert result["sparse_speedup_vs_matplotlib"] > 1
+    assert {"sparse", "dense", "skeleton_dml"} <= set(result["representations"])
+    assert result["matplotlib_reference"]["samples_per_s"] > 0

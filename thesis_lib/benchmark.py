@@ -160,8 +160,7 @@ def bench_cache(n: int, kind: str, workers: int, root: str | None, seed: int = 0
             "data": "synthetic random walks"}
 
 
-def configure(parser) -> None:
-    parser.add_argument("target", choices=("representations", "cache"))
+def _add_common(parser) -> None:
     parser.add_argument("--samples", type=int, default=None,
                         help="representations: distinct inputs timed (default 20); cache: samples (default 2000)")
     parser.add_argument("--matplotlib-samples", type=int, default=2, help="samples timed with matplotlib")
@@ -174,7 +173,21 @@ def configure(parser) -> None:
     parser.add_argument("--no-progress", action="store_true")
 
 
+def configure(parser) -> None:
+    sub = parser.add_subparsers(dest="target", required=True, metavar="TARGET")
+    _add_common(sub.add_parser("representations", help="samples/s of every representation vs. a matplotlib renderer"))
+    _add_common(sub.add_parser("cache", help="build a representation cache: wall time, peak memory, disk"))
+    from thesis_lib.training import benchmark as training_benchmark
+
+    training_benchmark.configure(sub.add_parser(
+        "datamodule", help="EfficientNet-B2 training throughput fed by the DataModule vs. in-memory tensors"))
+
+
 def run(args) -> int:
+    if args.target == "datamodule":
+        from thesis_lib.training import benchmark as training_benchmark
+
+        return training_benchmark.run(args)
     if args.target == "representations":
         result = bench_representations(args.samples or 20, args.matplotlib_samples, args.seed, args.min_seconds)
     else:

@@ -3,7 +3,7 @@ import pytest
 
 from thesis_lib.training.classification import (SignalImageClassifier, SignalImageDataModule, SignalImageDataset,
                                                  TrainConfig, fit_and_test, mean_std)
-from thesis_lib.training.validation import carve_validation
+from thesis_lib.data.splits import holdout as carve_validation
 
 from cnn_training_helpers import colour_images, tiny_net
 

@@ -27,7 +27,8 @@ Protocols (thesis Sec. 3.4.1-3.4.2, 5.5.2, 6.4.1):
 - PKU-MMD cross-view / cross-subject from the official split files; the "validation" list there
   is the test set of the protocol.
 
-Model selection never uses ``test``: use the final epoch, or :func:`carve_validation`.
+Model selection never uses ``test``: use the final epoch, or :func:`carve_validation` /
+:func:`holdout` (a validation part carved from the training part only).
 """
 
 from __future__ import annotations
@@ -227,24 +228,57 @@ def ntu120_one_shot(source, n_auxiliary: int = 100) -> Split:
 
 # --------------------------------------------------------------------------- validation carve-out
 
+def holdout(train_idx, labels, *, fraction: float, seed: int, by: str = "stratified",
+                     groups=None) -> tuple[np.ndarray, np.ndarray]:
+    """Split ``train_idx`` into (fit indices, validation indices); both sorted, disjoint, covering it.
+
+    ``by="group"`` holds out whole training groups (subjects or setups), so validation mimics a
+    cross-subject/cross-setup test; ``by="stratified"`` a per-class fraction of the training
+    samples, for datasets without subject ids (ARIL, Simitate 80/20, Kinetics).
+
+    ``labels`` and ``groups`` are indexed by the dataset index (full length). At least one
+    group (or one sample per class with ``by="stratified"`` where a class has >= 2) is held out.
+    """
+    train_idx = np.asarray(train_idx, dtype=np.int64)
+    if not 0.0 < fraction < 1.0:
+        raise ValueError("fraction must be in (0, 1)")
+    rng = np.random.default_rng(seed)
+    if by == "group":
+        if groups is None:
+            raise ValueError("by='group' needs groups (subject or setup ids)")
+        g = np.asarray(groups)[train_idx]
+        uniq = np.unique(g)
+        if len(uniq) < 2:
+            raise ValueError("need at least two training groups to hold one out")
+        n_val = min(len(uniq) - 1, max(1, int(round(fraction * len(uniq)))))
+        held = rng.choice(uniq, size=n_val, replace=False)
+        is_val = np.isin(g, held)
+    elif by == "stratified":
+        y = np.asarray(labels)[train_idx]
+        is_val = np.zeros(len(train_idx), dtype=bool)
+        for c in np.unique(y):
+            members = np.flatnonzero(y == c)
+            if len(members) < 2:
+                continue  # a singleton class stays in training
+            k = min(len(members) - 1, max(1, int(round(fraction * len(members)))))
+            is_val[rng.choice(members, size=k, replace=False)] = True
+    else:
+        raise ValueError("by must be 'group' or 'stratified'")
+    return np.sort(train_idx[~is_val]), np.sort(train_idx[is_val])
+
+
 def carve_validation(split: Split, source, fraction: float = 0.1, seed: int = 0, by: str = "subject") -> Split:
     """Move all training samples of a seeded random subset of training groups to ``val``.
 
     The groups are the distinct values of column ``by`` (default: subject) among the training
     samples, so validation subjects are unseen in training, like the test subjects; ``round(
     fraction * n_groups)`` groups (at least one) are drawn with ``numpy.random.default_rng(seed)``
-    from the sorted group list. The test part is untouched.
+    from the sorted group list (:func:`holdout`). The test part is untouched.
     """
-    if not 0 < fraction < 1:
-        raise ValueError(f"fraction must be in (0, 1), not {fraction}")
-    values = columns(source, _any_parse)[by][split.train]
-    groups = np.unique(values)
-    if len(groups) < 2:
-        raise ValueError(f"need at least two training {by} groups to carve a validation set, found {len(groups)}")
-    n = min(len(groups) - 1, max(1, round(fraction * len(groups))))
-    chosen = np.sort(np.random.default_rng(seed).choice(groups, size=n, replace=False))
-    is_val = np.isin(values, chosen)
-    return replace(split, name=f"{split.name}+val", train=split.train[~is_val], val=split.train[is_val],
+    groups = columns(source, _any_parse)[by]
+    fit, val = holdout(split.train, None, fraction=fraction, seed=seed, by="group", groups=groups)
+    chosen = np.unique(groups[val])
+    return replace(split, name=f"{split.name}+val", train=fit, val=val,
                    info={**split.info, f"val_{by}s": tuple(int(g) for g in chosen), "val_seed": seed})
 
 

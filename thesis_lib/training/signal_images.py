@@ -230,7 +230,7 @@ def run_table(bundle, specs: Sequence[RowSpec], config: TrainConfig, *, seeds: S
     ``fraction`` of the training subjects), else a stratified fraction of training samples.
     Rows with AIS are skipped when ``ais`` is False.
     """
-    from .validation import carve_validation
+    from ..data.splits import holdout
 
     results: dict[str, RowResult] = {}
     for spec in specs:
@@ -245,7 +245,7 @@ def run_table(bundle, specs: Sequence[RowSpec], config: TrainConfig, *, seeds: S
             by = "group" if bundle.groups is not None and len(np.unique(bundle.groups[bundle.train])) > 1 else "stratified"
 
             def carve(seed, by=by):
-                return carve_validation(bundle.train, bundle.labels, fraction=val_fraction, seed=seed, by=by,
+                return holdout(bundle.train, bundle.labels, fraction=val_fraction, seed=seed, by=by,
                                         groups=bundle.groups)
         res = run_row(spec.row, images, bundle.labels, bundle.train, [], bundle.test, config, seeds=seeds,
                       log_dir=Path(log_dir) / f"table{spec.table}", image_size=size,
