@@ -1,0 +1,10 @@
+arch: efficientnet_b2
+dropout: null
+lr: 0.001
+lr_gamma: 0.1
+lr_step_epochs: 4
+momentum: 0.9
+num_classes: 31
+optimizer: adam
+weight_decay: 0.0
+weights_path: null
