@@ -72,11 +72,12 @@ def execute(nb: Path, profile: str, base: Path | None, data_root: str | None, pr
     out = root / "notebooks" / nb.name
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".running.{out.name}")
+    failed = out.with_name(f"{nb.stem}.FAILED.ipynb")
     try:
         pm.execute_notebook(str(nb), str(tmp), parameters=params, kernel_name=KERNEL, language="python",
                             cwd=str(nb.parent), progress_bar=progress, log_output=False)
     except pm.PapermillExecutionError as e:
-        tmp.replace(out.with_name(f"{nb.stem}.FAILED.ipynb"))
+        tmp.replace(failed)
         raise NotebookFailed(f"{nb.name}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
     # Provenance of the executed notebook, next to papermill's own parameters record.
     import nbformat
@@ -85,7 +86,6 @@ def execute(nb: Path, profile: str, base: Path | None, data_root: str | None, pr
     executed.metadata["thesis_lib"] = {"profile": profile, "revision": git_revision(), "parameters": params}
     nbformat.write(executed, str(tmp))
     tmp.replace(out)
-    failed = out.with_name(f"{nb.stem}.FAILED.ipynb")
     if failed.exists():
         failed.unlink()
     return out
