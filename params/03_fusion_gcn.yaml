@@ -13,6 +13,7 @@ data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds the synthetic stand-in (the runs use `seeds`)
 require_real: false            # true: absent UTD-MHAD is an error instead of a synthetic stand-in
+part: null                     # the runner sets it from `parts` (default profile: two parts)
 allow_synthetic: true          # absent UTD-MHAD runs its synthetic stand-in (marked synthetic); false: an error
 synthetic_scale: 0.1           # stand-in size as a fraction of UTD-MHAD's 861 records
 per_class: null                # null: the full cross-subject protocol; an int caps samples per class and split

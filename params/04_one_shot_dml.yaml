@@ -1,29 +1,42 @@
-# Notebook 04 (staged; Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the
-# `default` profile (CPU, 2 cores, ~1.6 h in two parts: tables [5.3] ~58 min | the rest ~37 min).
-# Deviations from the thesis protocol (§5.5.1), for the CPU budget: ResNet-18 from random init
-# (no ImageNet resnet18 weights can be obtained offline; the ImageNet Lite0 trunk did worse, see trunk),
-# AdamW lr 1e-3 with a one-cycle schedule instead of RMSprop lr 1e-6 (which barely moves random
-# weights in a few epochs), 3 epochs instead of 100, 32 px images instead of 224,
-# final-epoch selection, batch-norm statistics recomputed on the auxiliary images before
-# evaluation. params/<profile>/04_one_shot_dml.yaml holds only what a profile changes.
+# Notebook 04 (Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the `default`
+# profile (CPU, 2 cores, one run of under an hour: the recipe search, then every table).
+# Deviations from the thesis protocol (§5.5.1), for the CPU budget: the trunk, image size and
+# epochs are chosen by the recipe search below on held-out auxiliary actions (candidates:
+# ResNet-18 from random init, since no ImageNet resnet18 weights can be obtained offline, and the
+# ImageNet Lite0 of the PyPI wheel standing in for the thesis's pretrained ResNet-18), 32-64 px
+# instead of 224, 3-20 epochs instead of 100, AdamW lr 1e-3 with a one-cycle schedule instead of
+# RMSprop lr 1e-6 (which barely moves random weights in a few epochs), final-epoch selection,
+# batch-norm statistics recomputed on the auxiliary images before evaluation.
+# params/<profile>/04_one_shot_dml.yaml holds only what a profile changes.
 profile: default               # the runner sets it from --profile; the override files name theirs
 data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else ../shared/data
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds the class draws, the validation carve-out, stand-ins and UMAP
 require_real: false            # true: an absent dataset is an error instead of a synthetic stand-in
+part: null                     # the runner sets it from a profile's `parts` (none here: one run)
 allow_synthetic: true          # NTU-120 skeletons are absent here: run its stand-in (marked synthetic)
-tables: ["5.1", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.10"]  # 5.2 and 5.9 (ablations, 30 runs) only in thesis
+tables: ["5.1", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.10"]  # 5.2 and 5.9 (NTU stand-in ablations, 30 runs) only in thesis
 rows_per_table: null           # null: every row of each table
 seeds: [0, 1, 2]               # seeds of Table 5.3's skeleton column (mean and std, as the thesis)
 other_seeds: [0]               # one seed elsewhere (CPU budget)
 draws: [0, 1, 2]               # random class draws of Table 5.3 (random_class_split seeds)
 draw_columns: ["Skl."]         # the Table 5.3 columns that get the draws
-# Recipe probe (SL-DML, 3 epochs, 32 px, AdamW 1e-3 one-cycle; one-shot accuracy on 5 auxiliary
-# classes held out of Table 5.3's 23, 154 queries, chance 20 %; never an evaluation class):
-# resnet18 random 86.4 % in 198 s, efficientnet_lite0 ImageNet 68.2 % in 662 s (wall, shared
-# 2-core machine at load ~8-12); Lite2 and 64 px not probed (the 10-min CPU cap; Lite2 is larger
-# and slower than Lite0).
-trunk: resnet18                # the probe's best and fastest; "efficientnet_lite0/2" with weights_path "imagenet"
+# Recipe search (notebook section "Recipe search"): SL-DML on Table 5.3's auxiliary actions 1-23
+# less 8 held out, one-shot accuracy on those 8 (chance 12.5 %), 3 held-out draws; the best mean
+# trains every table (trunk, image_size and epochs below are then unused). A first probe, 2 draws,
+# one thread beside another job: ResNet-18 random 32 px 3 ep 63.1 % (40 s), 10 ep 68.4 % (73 s),
+# 64 px 10 ep 58.0 %, 64 px 20 ep 66.9 % (239 s; bf16 60.0 %, 212 s), Lite0 ImageNet 64 px 20 ep
+# 62.7 % (321 s), Lite2 ImageNet 64 px 20 ep 60.6 % (440 s): the draws differ by up to 20 pp, more
+# than the recipes do, hence 3 draws here.
+recipes:                       # candidates (one_shot.Recipe: name, trunk, weights_path, image_size, epochs, any config field)
+  - {name: "ResNet-18 random, 32 px, 3 ep", trunk: resnet18, image_size: 32, epochs: 3}
+  - {name: "ResNet-18 random, 32 px, 10 ep", trunk: resnet18, image_size: 32, epochs: 10}
+  - {name: "ResNet-18 random, 32 px, 20 ep", trunk: resnet18, image_size: 32, epochs: 20}
+  - {name: "ResNet-18 random, 64 px, 20 ep", trunk: resnet18, image_size: 64, epochs: 20}
+  - {name: "Lite0 ImageNet, 64 px, 20 ep", trunk: efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 20}
+search_val_classes: 8          # auxiliary actions held out per draw (15 train)
+search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
+trunk: resnet18                # used where `recipes` is empty; "efficientnet_lite0/2" with weights_path "imagenet"
 weights_path: null             # null: random init; "imagenet" for the Lite wheels; or a local state dict
 image_size: 32                 # px (square); the thesis' 224 is too slow for a CPU
 epochs: 3                      # the thesis trains 100 (200 for Table 5.9: doubled automatically)

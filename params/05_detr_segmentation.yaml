@@ -13,6 +13,7 @@ data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds initialisation, crops and the validation carve-out
 require_real: false            # there is no synthetic stand-in: pku_mmd/ is read either way
+part: null                     # the runner sets it from `parts` (default profile: two parts of < 1 h)
 protocol: cross_view           # the thesis's split: train on views L and R, test on M
 tables: ["6.1", "6.2", "6.3", "6.4", "6.5"]  # 6.6's rows repeat 6.3 pva and 6.4 2×pa both
 max_train_videos: null         # null: every training video present (142 of 717 for cross-view)

@@ -76,10 +76,44 @@ def test_base_defaults_and_overrides_are_minimal_and_explained(name):
         assert text.startswith("# "), f"{path}: must open with a comment on what the profile is for"
         override = yaml.safe_load(text)
         assert override["profile"] == profile  # so plain papermill -f base -f override runs it
-        redundant = [k for k, v in override.items() if k != "profile" and base[k] == v]
+        redundant = [k for k, v in override.items() if k not in ("profile", P.PARTS) and base[k] == v]
         assert not redundant, f"{path}: {redundant} repeat the base value"
         if profile == "thesis":
             assert override.get("require_real") is True, f"{path}: the thesis profile must set require_real: true"
+
+
+def test_parts_expand_into_one_validated_parameter_set_each(params_dir):
+    # 06_simitate has no part field: parts there are refused, naming the file
+    _append(params_dir / "smoke" / "06_simitate.yaml", "parts: {a: {seed: 1}}\n")
+    with pytest.raises(P.ParamsError, match=r"smoke/06_simitate.yaml.*no 'part' parameter"):
+        P.load_parts("06_simitate", "smoke")
+
+
+def test_the_default_chapter_6_run_is_two_parts_that_cover_its_tables():
+    parts = P.load_parts("05_detr_segmentation", "default")
+    assert list(parts) == ["tables-6-1-6-2", "tables-6-3-6-5"]
+    assert all(p["part"] == name and p["profile"] == "default" for name, p in parts.items())
+    tables = [t for p in parts.values() for t in p["tables"]]
+    assert sorted(tables) == sorted(P.load_params("05_detr_segmentation", "default")["tables"])  # each once
+    assert [p["framewise"] for p in parts.values()] == [False, True]  # the baseline row runs once
+    assert P.load_parts("05_detr_segmentation", "smoke") == {}  # smoke: one run
+    assert "parts" not in P.load_params("05_detr_segmentation", "default")  # the runner's key, not a parameter
+
+
+@pytest.mark.parametrize("parts, match", [
+    ("parts: {Bad_Name: {tables: []}}", "part name 'Bad_Name'"),
+    ("parts: {a: {tabels: []}}", "part 'a': unknown parameter 'tabels' \\(did you mean 'tables'\\?\\)"),
+    ("parts: {a: {tables: 3}}", "tables"),
+    ("parts: {a: {part: b}}", "unknown parameter 'part'"),
+])
+def test_a_bad_part_is_an_error_naming_the_file(tmp_path, monkeypatch, parts, match):
+    for rel in ("05_detr_segmentation.yaml", "default/05_detr_segmentation.yaml"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text((P.PARAMS_DIR / rel).read_text())
+    monkeypatch.setattr(P, "PARAMS_DIR", tmp_path)
+    (tmp_path / "default/05_detr_segmentation.yaml").write_text("# x\nprofile: default\n" + parts + "\n")
+    with pytest.raises(P.ParamsError, match=match):
+        P.load_parts("05_detr_segmentation", "default")
 
 
 @pytest.fixture

@@ -61,6 +61,58 @@ def test_runner_executes_records_and_skips(tmp_path, capsys):
     assert "01_good: done" in capsys.readouterr().out
 
 
+PARTED = """
+from thesis_lib.experiments.base import Cell
+from thesis_lib.outputs import Outputs
+out = Outputs("01_parted" + (f".{part}" if part else ""), profile, base=results_base)
+out.cells([Cell("3.4", "Ours (Sparse, Skeleton)" if part == "a" else "Ours (Dense, Skeleton)", "Accuracy", 50.0,
+                "result", "%", "synthetic")])
+"""
+
+
+@pytest.mark.slow
+def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_path, monkeypatch, capsys):
+    nbdir = tmp_path / "nbs"
+    nbdir.mkdir()
+    nb = nbdir / "01_parted.ipynb"
+    _notebook(nb, PARTED)
+    book = nbformat.read(str(nb), as_version=4)
+    book.cells[1].source += "\npart = None"
+    nbformat.write(book, str(nb))
+    base = tmp_path / "results"
+    root = base / "smoke"
+    # what params.load_parts gives for a profile file with `parts: {a: {}, b: {}}`
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
+        rg._make_job(nb, profile, root, f"{nb.stem}.{p}", {"part": p}) for p in ("a", "b")])
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    for p in ("a", "b"):
+        executed = nbformat.read(str(root / "notebooks" / f"01_parted.{p}.ipynb"), as_version=4)
+        assert executed.metadata["thesis_lib"]["parameters"]["part"] == p
+        assert (root / "manifest" / f"01_parted.{p}.json").exists()
+        assert json.loads((root / ".state" / f"01_parted.{p}.json").read_text())["fingerprint"]
+    report = (root / "REPORT.md").read_text()
+    assert "Ours (Sparse, Skeleton)" in report and "Ours (Dense, Skeleton)" in report  # both parts' cells
+    assert not (root / "notebooks" / "01_parted.ipynb").exists()
+    capsys.readouterr()
+    rg.regenerate("smoke", only=["01.b"], base=base, notebook_dir=nbdir, progress=False, force=True)
+    out = capsys.readouterr().out
+    assert "1 of 1 notebook(s) to run" in out and "01_parted.b (profile smoke)" in out
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
+
+
+def test_the_default_chapter_6_run_is_two_jobs_with_their_own_records(tmp_path):
+    nb = rg.NOTEBOOK_DIR / "05_detr_segmentation.ipynb"
+    jobs = rg.jobs_for(nb, "default", tmp_path)
+    assert [j.name for j in jobs] == ["05_detr_segmentation.tables-6-1-6-2", "05_detr_segmentation.tables-6-3-6-5"]
+    assert len({j.state for j in jobs}) == 2 and all(j.params["part"] for j in jobs)
+    assert [j.name for j in rg.select(jobs, ["05.tables-6-3-6-5"])] == ["05_detr_segmentation.tables-6-3-6-5"]
+    assert rg.select(jobs, ["05"]) == jobs
+    with pytest.raises(SystemExit, match="unknown part"):
+        rg.select(jobs, ["05.nope"])
+    assert [j.name for j in rg.jobs_for(nb, "smoke", tmp_path)] == ["05_detr_segmentation"]  # smoke: one run
+
+
 @pytest.mark.slow
 def test_runner_names_the_failing_notebook_and_cell(tmp_path):
     nbdir = tmp_path / "nbs"

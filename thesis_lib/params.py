@@ -12,12 +12,20 @@
 :func:`load_params` merges base and override and validates the result against the schema: an
 unknown or misspelt key, a missing key or a value of the wrong type is a :class:`ParamsError`
 that names the key, the file and, for a misspelling, the closest valid key.
+
+Parts. A notebook whose run is longer than a session (about an hour on the default CPU) is split
+into parts: its base or profile file maps part names to parameter overrides,
+``parts: {utd: {tables: ["5.3"]}, rest: {tables: ["5.1", "5.4"]}}``, and the runner executes it once
+per part, as ``NN_name.<part>`` with ``part`` set (:func:`load_parts`). Each part is skipped,
+timed and recorded on its own, so one hour-long part can be regenerated without the others. A
+notebook with parts has a ``part`` field (None when run by hand) and names its outputs by it.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import difflib
+import re
 import types
 import typing
 from dataclasses import dataclass
@@ -29,6 +37,8 @@ import yaml
 from .config import PROFILES, REPO_ROOT, check_profile
 
 PARAMS_DIR = REPO_ROOT / "params"
+PARTS = "parts"  # the runner's key (not a notebook parameter): part name -> overrides
+PART_NAME = re.compile(r"^[a-z0-9][a-z0-9-]*$")  # becomes a file name: NN_name.<part>.ipynb
 Profile = Literal["smoke", "default", "thesis"]
 
 
@@ -152,7 +162,9 @@ class Simitate(NotebookParams):
 
 @dataclass(frozen=True)
 class OneShotDml(NotebookParams):
-    """04_one_shot_dml (staged): Chapter 5, one-shot recognition by deep metric learning."""
+    """04_one_shot_dml: Chapter 5, one-shot recognition by deep metric learning."""
+
+    part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
 
     allow_synthetic: bool  # an absent dataset runs its synthetic stand-in (marked) instead of failing
     tables: list[str]  # the Chapter-5 tables to run ("5.1" .. "5.10")
@@ -161,6 +173,9 @@ class OneShotDml(NotebookParams):
     other_seeds: list[int]  # seeds of every other cell
     draws: list[int]  # random class draws of Table 5.3 beside the fixed rule
     draw_columns: list[str]  # the Table 5.3 columns that get the draws
+    recipes: list[dict[str, Any]]  # candidate CPU recipes (one_shot.Recipe fields); []: the fixed recipe
+    search_val_classes: int  # auxiliary classes held out per search draw
+    search_draws: list[int]  # held-out class draws of the search
     trunk: str  # "resnet18" or "efficientnet_lite0/1/2"
     weights_path: str | None  # "imagenet" (Lite wheels), a local state dict, or None (random init)
     image_size: int
@@ -188,6 +203,8 @@ class OneShotDml(NotebookParams):
 @dataclass(frozen=True)
 class FusionGcn(NotebookParams):
     """03_fusion_gcn (staged): Chapter 4, Fusion-GCN on UTD-MHAD (Tables 4.1-4.3)."""
+
+    part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
 
     allow_synthetic: bool  # an absent UTD-MHAD runs its synthetic stand-in (marked) instead of failing
     synthetic_scale: float
@@ -223,7 +240,9 @@ class FusionGcn(NotebookParams):
 
 @dataclass(frozen=True)
 class DetrSegmentation(NotebookParams):
-    """05_detr_segmentation (staged): Chapter 6, DETR on skeleton images of PKU-MMD (Tables 6.1-6.6)."""
+    """05_detr_segmentation: Chapter 6, DETR on skeleton images of PKU-MMD (Tables 6.1-6.6)."""
+
+    part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
 
     protocol: Literal["cross_view", "cross_subject"]  # the thesis: cross-view
     tables: list[str]  # the Chapter-6 tables to run ("6.1" .. "6.5"; 6.6 follows from 6.3/6.4)
@@ -308,6 +327,8 @@ def load_params(notebook: str, profile: str) -> dict:
     base_file, override_file = base_path(notebook), override_path(notebook, profile)
     base = _read(base_file)
     override = _read(override_file)
+    base.pop(PARTS, None)
+    override.pop(PARTS, None)
     for path, doc in ((base_file, base), (override_file, override)):
         for key, value in doc.items():
             if key not in types_:
@@ -321,6 +342,39 @@ def load_params(notebook: str, profile: str) -> dict:
     if override.get("profile", profile) != profile:
         raise ParamsError(f"{override_file}: profile {override['profile']!r}, but the file is for {profile!r}")
     return {**base, **override, "profile": profile}
+
+
+def load_parts(notebook: str, profile: str) -> dict[str, dict]:
+    """Part name -> its full validated parameters (``part`` set), in file order; ``{}`` for one run.
+
+    The profile's ``parts`` replaces the base's. Every override is checked like a parameters
+    file's keys; a notebook without a ``part`` field cannot have parts.
+    """
+    params = load_params(notebook, profile)
+    types_ = fields(notebook)
+    base_file, override_file = base_path(notebook), override_path(notebook, profile)
+    override = _read(override_file)
+    path, parts = (override_file, override[PARTS]) if PARTS in override else (base_file, _read(base_file).get(PARTS))
+    if not parts:
+        return {}
+    if "part" not in types_:
+        raise ParamsError(f"{path}: {PARTS} given, but notebook {notebook!r} has no 'part' parameter")
+    if not isinstance(parts, dict):
+        raise ParamsError(f"{path}: {PARTS} must map part names to parameter overrides")
+    out = {}
+    for name, overrides in parts.items():
+        if not isinstance(name, str) or not PART_NAME.match(name):
+            raise ParamsError(f"{path}: part name {name!r} must be lower-case letters, digits and '-'")
+        if not isinstance(overrides, dict):
+            raise ParamsError(f"{path}: part {name!r} must map parameter names to values")
+        for key, value in overrides.items():
+            if key not in types_ or key in ("profile", "part"):
+                close = difflib.get_close_matches(str(key), types_, n=1, cutoff=0.0)
+                raise ParamsError(f"{path}: part {name!r}: unknown parameter {key!r}"
+                                  + (f" (did you mean {close[0]!r}?)" if close else ""))
+            _check(path, key, value, types_[key])
+        out[name] = {**params, **overrides, "part": name}
+    return out
 
 
 def _read(path: Path) -> dict:

@@ -77,7 +77,7 @@ def notebooks(only: list[str] | None = None, directory: Path = NOTEBOOK_DIR, sta
         found += list((Path(directory) / STAGED).glob("[0-9][0-9]_*.ipynb"))
     found = sorted(found, key=lambda p: p.name)
     if only:
-        wanted = set(only)
+        wanted = {w.split(".", 1)[0] for w in only}  # "04.utd": a part of 04 (see select)
         selected = [p for p in found if p.stem in wanted or p.stem.split("_", 1)[0] in wanted]
         unknown = wanted - {p.stem for p in selected} - {p.stem.split("_", 1)[0] for p in selected}
         if unknown:
@@ -89,7 +89,8 @@ def notebooks(only: list[str] | None = None, directory: Path = NOTEBOOK_DIR, sta
 # -- what a notebook depends on --------------------------------------------------------------------
 @dataclass
 class Job:
-    """One notebook of a run: its parameters, the data folders it reads, its record of the last run."""
+    """One run of a notebook (or of one of its parts): its parameters, the data folders it reads,
+    its record of the last run."""
 
     nb: Path
     params: dict
@@ -97,6 +98,10 @@ class Job:
     reads: tuple[str, ...]      # needs + optional folders: fingerprinted
     param_files: tuple[Path, ...]
     state: Path
+    name: str = ""              # NN_name, or NN_name.<part>: the name of its outputs and records
+
+    def __post_init__(self):
+        self.name = self.name or self.nb.stem
 
     @property
     def last(self) -> dict:
@@ -107,15 +112,54 @@ class Job:
 
 
 def _job(nb: Path, profile: str, root: Path) -> Job:
-    """A notebook under notebooks/ must have a schema; one elsewhere (a test's) may run with the common ones."""
-    state = root / ".state" / f"{nb.stem}.json"
+    """The notebook as one run (its parts ignored): see :func:`jobs_for`."""
+    return _make_job(nb, profile, root, nb.stem, None)
+
+
+def jobs_for(nb: Path, profile: str, root: Path) -> list[Job]:
+    """One job per part of ``nb`` in ``profile`` (:func:`thesis_lib.params.load_parts`), else one.
+
+    A notebook under notebooks/ must have a schema; one elsewhere (a test's) may run with the common ones.
+    """
+    if nb.stem in P.SCHEMAS or nb.parent.resolve() == NOTEBOOK_DIR.resolve():
+        parts = P.load_parts(nb.stem, profile)
+        if parts:
+            return [_make_job(nb, profile, root, f"{nb.stem}.{part}", params) for part, params in parts.items()]
+    return [_make_job(nb, profile, root, nb.stem, None)]
+
+
+def _make_job(nb: Path, profile: str, root: Path, name: str, params: dict | None) -> Job:
+    state = root / ".state" / f"{name}.json"
     if nb.stem in P.SCHEMAS or nb.parent.resolve() == NOTEBOOK_DIR.resolve():
         schema = P.schema(nb.stem)
         files = (P.base_path(nb.stem), P.override_path(nb.stem, profile))
-        params = P.load_params(nb.stem, profile)
+        params = params if params is not None else P.load_params(nb.stem, profile)
         needs = schema.needs(params)
-        return Job(nb, params, needs, tuple(dict.fromkeys(needs + tuple(schema.OPTIONAL_DATASETS))), files, state)
-    return Job(nb, {}, (), (), (), state)
+        return Job(nb, params, needs, tuple(dict.fromkeys(needs + tuple(schema.OPTIONAL_DATASETS))), files, state,
+                   name)
+    return Job(nb, params or {}, (), (), (), state, name)
+
+
+def select(jobs: list[Job], only: list[str] | None) -> list[Job]:
+    """The jobs ``only`` names: a notebook (``04``, ``04_one_shot_dml``: all its parts) or one part
+    (``04.utd``, ``04_one_shot_dml.utd``)."""
+    if not only:
+        return jobs
+    wanted = [w for w in only if "." in w]
+    if not wanted:
+        return jobs
+    whole = {w for w in only if "." not in w}
+
+    def keys(job: Job) -> set[str]:
+        stem, number = job.nb.stem, job.nb.stem.split("_", 1)[0]
+        part = job.name[len(stem) + 1:] if job.name != stem else None
+        return {stem, number} | ({f"{stem}.{part}", f"{number}.{part}"} if part else set())
+
+    chosen = [j for j in jobs if keys(j) & (whole | set(wanted))]
+    unknown = [w for w in wanted if not any(w in keys(j) for j in jobs)]
+    if unknown:
+        raise SystemExit(f"unknown part(s) {unknown}; available: {[j.name for j in jobs]}")
+    return chosen
 
 
 def data_identity(root: Path | None, folders: tuple[str, ...]) -> dict[str, str]:
@@ -138,7 +182,7 @@ def data_identity(root: Path | None, folders: tuple[str, ...]) -> dict[str, str]
 
 def fingerprint(job: Job, profile: str, root: Path, data_root: Path | None) -> str | None:
     """Hash of everything the last run of ``job`` depended on, or None if it never completed."""
-    manifest = root / "manifest" / f"{job.nb.stem}.json"
+    manifest = root / "manifest" / f"{job.name}.json"
     if not manifest.exists():
         return None
     modules = json.loads(manifest.read_text()).get("modules", [])
@@ -232,16 +276,18 @@ def _relative(path: Path | str | None, start: Path) -> str | None:
     return os.path.relpath(Path(path).resolve(), Path(start).resolve())
 
 
-def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool) -> Path:
-    """Run ``nb`` with ``params`` into ``results/<profile>/notebooks/`` (a failure: ``NN.FAILED.ipynb``)."""
+def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool, name: str | None = None) -> Path:
+    """Run ``nb`` with ``params`` into ``results/<profile>/notebooks/<name>.ipynb`` (``name``: the
+    notebook's stem, or ``NN_name.<part>``; a failure: ``<name>.FAILED.ipynb``)."""
     import papermill as pm
 
+    name = name or nb.stem
     root = results_dir(profile, base)
-    out = root / "notebooks" / nb.name
+    out = root / "notebooks" / f"{name}.ipynb"
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".running.{out.name}")
-    failed = out.with_name(f"{nb.stem}.FAILED.ipynb")
-    log = root / ".state" / f"{nb.stem}.progress.log"
+    failed = out.with_name(f"{name}.FAILED.ipynb")
+    log = root / ".state" / f"{name}.progress.log"
     log.parent.mkdir(parents=True, exist_ok=True)
     log.write_bytes(b"")
     tail = _Tail(log)
@@ -253,7 +299,7 @@ def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: b
     except pm.PapermillExecutionError as e:
         tmp.replace(failed)
         _html(failed)
-        raise NotebookFailed(f"{nb.name}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
+        raise NotebookFailed(f"{name}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
     finally:
         tail.stop()
     # Provenance of the executed notebook, next to papermill's own parameters record.
@@ -290,20 +336,20 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     if data_root is not None and not Path(data_root).expanduser().is_dir():
         raise DataMissing(f"--data-root {data_root}: no such folder")
     resolved = resolve_data_root(data_root)
-    jobs = [_job(nb, profile, root) for nb in notebooks(only, notebook_dir, staged)]
+    jobs = select([j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)], only)
     # Decide everything first: which notebooks run, whether their data is there, how long it takes.
     plan = []
     for job in jobs:
         previous = job.last.get("fingerprint")
         plan.append(force or not previous or previous != fingerprint(job, profile, root, resolved))
     check_data([j for j, run in zip(jobs, plan) if run], resolved, data_root)
-    estimate = {j.nb.stem: j.last.get("seconds") for j, run in zip(jobs, plan) if run}
+    estimate = {j.name: j.last.get("seconds") for j, run in zip(jobs, plan) if run}
     print(f"regenerate {profile}: {sum(plan)} of {len(jobs)} notebook(s) to run, data root {resolved}"
           + _left(estimate, set()), flush=True)
     t_start, n = time.perf_counter(), len(jobs)
     finished: set[str] = set()
     for i, (job, run) in enumerate(zip(jobs, plan), 1):
-        name = job.nb.stem
+        name = job.name
         if not run:
             print(f"[{i}/{n}] {name}: unchanged since its last run, skipped", flush=True)
             continue
@@ -317,7 +363,7 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
         params = {**job.params, "profile": profile, "results_base": _relative(base, job.nb.parent),
                   "data_root": _relative(resolved, job.nb.parent)}
         t0 = time.perf_counter()
-        execute(job.nb, profile, base, params, progress)
+        execute(job.nb, profile, base, params, progress, name)
         seconds = round(time.perf_counter() - t0, 1)
         finished.add(name)
         atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, profile, root, resolved),

@@ -5,5 +5,8 @@ rows_per_table: 1
 seeds: [0]
 draws: [0]
 epochs: 1
+recipes: [{name: tiny, image_size: 32, epochs: 1}]  # one candidate, so the search code runs
+search_val_classes: 2
+search_draws: [0]
 utd_per_class: 2
 ntu_per_class: 2

@@ -8,6 +8,7 @@ require_real: true
 allow_synthetic: false
 tables: ["5.1", "5.2", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10"]
 other_seeds: [0, 1, 2]
+recipes: []                    # no search: the thesis's recipe
 image_size: 224
 epochs: 100
 optimizer: rmsprop

@@ -128,6 +128,52 @@ def test_validation_selection_uses_only_auxiliary_classes(tmp_path):
     assert res3.selection == "final epoch"
 
 
+def test_recipe_from_params_and_its_settings():
+    r = dml.Recipe.from_params({"name": "r", "trunk": "efficientnet_lite0", "weights_path": "imagenet",
+                                "image_size": 48, "epochs": 7, "lr": 0.01, "precision": "bf16-mixed"})
+    assert (r.trunk, r.image_size, r.epochs, dict(r.fields)) == ("efficientnet_lite0", 48, 7,
+                                                                 {"lr": 0.01, "precision": "bf16-mixed"})
+    st = r.settings(dml.RunSettings(MetricLearningConfig(max_epochs=3, batch_size=16), image_size=32, val_classes=4))
+    cfg = st.config
+    assert (st.image_size, st.val_classes, cfg.max_epochs, cfg.lr, cfg.precision, cfg.batch_size) == (
+        48, 4, 7, 0.01, "bf16-mixed", 16)
+    assert callable(cfg.trunk) and cfg.normalize is False  # the Lite trunk normalises its own input
+    plain = dml.Recipe.from_params({"name": "p"}).settings(dml.RunSettings(TINY))  # no trunk: the base's
+    assert (plain.config.trunk, plain.config.normalize, plain.image_size, plain.config.max_epochs) == (
+        tiny_trunk, True, 32, 3)
+
+
+def test_recipe_search_trains_and_scores_only_auxiliary_classes(tmp_path, monkeypatch):
+    ds = _synthetic_utd(tmp_path)
+    seen = []
+    real_fit = dml.fit_spec
+
+    def spy(spec, images, labels, split, config, **kw):
+        seen.append(split)
+        return real_fit(spec, images, labels, split, config, **kw)
+
+    monkeypatch.setattr(dml, "fit_spec", spy)
+    spec = dml.search_spec()
+    assert (spec.n_auxiliary, spec.column) == (23, "Skl.")
+    recipes = [dml.Recipe("a", image_size=16, epochs=1), dml.Recipe("b", image_size=16, epochs=2)]
+    res = dml.recipe_search(spec, ds, dml.RunSettings(TINY, image_size=16), recipes, val_classes=5, draws=(0, 1))
+    assert [r.recipe.name for r in res] == ["a", "b"] and all(len(r.accuracies) == 2 for r in res)
+    y = np.asarray(ds.labels)
+    for split in seen:
+        used = np.concatenate([split.auxiliary, split.queries, split.references])
+        assert set(y[used]) <= set(range(23)), "an evaluation class of the 23/4 row was used"
+        assert len(split.evaluation_classes) == 5 and not set(split.evaluation_classes) & set(split.auxiliary_classes)
+    assert seen[0].evaluation_classes != seen[1].evaluation_classes  # two held-out draws
+    rows = dml.search_rows(res)
+    assert rows[0][:4] == ["a", "tiny_trunk (as built by the factory)", "16px", 1] and rows[0][7] == 20.0  # chance 1/5
+
+
+def test_best_recipe_takes_the_highest_mean_then_the_faster():
+    mk = lambda name, accs, sec: dml.SearchResult(dml.Recipe(name), accs, sec, "t", 0.1)
+    assert dml.best_recipe([mk("a", [0.5], 1), mk("b", [0.7], 9), mk("c", [0.6], 1)]).recipe.name == "b"
+    assert dml.best_recipe([mk("slow", [0.7], 9), mk("fast", [0.7], 2)]).recipe.name == "fast"
+
+
 def test_ntu_protocol_sizes_are_exact_from_the_statistics(real_dataset):
     from thesis_lib.data.ntu_statistics import load_statistics
 
@@ -197,7 +243,7 @@ def test_parameters_cell_matches_the_schema():
     from thesis_lib import params as PR
     from thesis_lib.config import REPO_ROOT
 
-    book = nbformat.read(str(REPO_ROOT / "notebooks" / "staged" / "04_one_shot_dml.ipynb"), as_version=4)
+    book = nbformat.read(str(REPO_ROOT / "notebooks" / "04_one_shot_dml.ipynb"), as_version=4)
     (cell,) = [c for c in book.cells if "parameters" in c.metadata.get("tags", [])]
     assert all(not c.get("outputs") for c in book.cells if c.cell_type == "code")
     keys = {t.id: ast.literal_eval(n.value) for n in ast.parse(cell.source).body if isinstance(n, ast.Assign)
@@ -212,5 +258,5 @@ def test_parameters_cell_matches_the_schema():
     for profile in ("smoke", "default", "thesis"):
         assert PR.load_params("04_one_shot_dml", profile)["profile"] == profile
         override = yaml.safe_load(PR.override_path("04_one_shot_dml", profile).read_text())
-        assert not [k for k, v in override.items() if k != "profile" and base[k] == v], profile
+        assert not [k for k, v in override.items() if k not in ("profile", PR.PARTS) and base[k] == v], profile
     assert override["require_real"] is True and base["require_real"] is False

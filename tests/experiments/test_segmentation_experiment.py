@@ -15,7 +15,7 @@ from thesis_lib.data.pku_mmd_videos import load_skeleton, subset_protocol, valid
 from thesis_lib.experiments import segmentation as seg
 from thesis_lib.thesis.tables import load_tables
 
-NOTEBOOK = REPO_ROOT / "notebooks" / "staged" / "05_detr_segmentation.ipynb"
+NOTEBOOK = REPO_ROOT / "notebooks" / "05_detr_segmentation.ipynb"
 
 
 def test_every_row_spec_names_a_thesis_row_and_column():

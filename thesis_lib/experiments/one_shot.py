@@ -650,6 +650,102 @@ def class_draws(spec: OneShotSpec, dataset, settings: RunSettings, draws: Sequen
                       time.perf_counter() - t0)
 
 
+# -- recipe search (CPU profiles) -----------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Recipe:
+    """A candidate CPU recipe: trunk (and its weights), image size, epochs, other config fields."""
+
+    name: str
+    trunk: str | None = None  # None: the base's trunk (and weights)
+    weights_path: str | None = None
+    image_size: int = 32
+    epochs: int = 3
+    fields: Mapping[str, Any] = field(default_factory=dict)  # MetricLearningConfig fields (lr, precision, ...)
+
+    def settings(self, base: RunSettings) -> RunSettings:
+        """``base`` with this recipe's trunk, size, epochs and fields."""
+        changes: dict[str, Any] = {"max_epochs": int(self.epochs), **dict(self.fields)}
+        if self.trunk is not None:
+            changes["trunk"], changes["weights_path"], changes["normalize"] = trunk_from(self.trunk, self.weights_path)
+        cfg = dataclasses.replace(base.config, **changes)
+        return dataclasses.replace(base, config=cfg, image_size=int(self.image_size))
+
+    @classmethod
+    def from_params(cls, entry: Mapping[str, Any]) -> "Recipe":
+        """From a ``recipes`` entry of the parameters: name, trunk, weights_path, image_size, epochs, rest = fields."""
+        entry = dict(entry)
+        known = {k: entry.pop(k) for k in ("trunk", "weights_path", "image_size", "epochs") if k in entry}
+        return cls(str(entry.pop("name")), **known, fields=entry)
+
+
+@dataclass
+class SearchResult:
+    recipe: Recipe
+    accuracies: list[float]  # one-shot accuracy on the held-out auxiliary classes, one per draw, in [0, 1]
+    seconds: float
+    trunk: str
+    chance: float
+
+    @property
+    def mean(self) -> float:
+        return float(np.mean(self.accuracies))
+
+
+def search_spec() -> OneShotSpec:
+    """The spec whose auxiliary classes the recipe search splits: Table 5.3's largest auxiliary
+    set (actions 1-23, skeleton). Its 4 evaluation classes (24-27) are never seen. The rows with
+    fewer auxiliary classes evaluate some of actions 1-23: for them the *recipe* (trunk, size,
+    epochs; no model) was chosen on classes they evaluate, a weaker separation that the notebook
+    states. No smaller auxiliary set leaves enough classes to hold out."""
+    return next(s for s in specs(["5.3"]) if s.n_auxiliary == 23 and s.column == "Skl.")
+
+
+def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Sequence[Recipe], *,
+                  val_classes: int, draws: Sequence[int] = (0,), bank: ImageBank | None = None) -> list[SearchResult]:
+    """Each recipe trained on ``spec``'s auxiliary classes less ``val_classes`` held-out ones, and
+    scored one-shot on those (reference rule as the protocol's), once per held-out draw.
+
+    Only auxiliary classes are used: the evaluation classes of every Table 5.3-5.5 row stay unseen,
+    so the best recipe can be chosen here and then run on them once. Final epoch, no selection.
+    """
+    from ..progress import steps
+
+    bank = bank or ImageBank(dataset)
+    labels = np.asarray(dataset.labels, dtype=np.int64)
+    split = split_for(spec, dataset)
+    out = []
+    for recipe in steps(recipes, f"Recipe search ({spec.label()})", label=lambda r: r.name):
+        s = recipe.settings(settings)
+        accs, t0 = [], time.perf_counter()
+        for d in draws:
+            _, val = protocols.carve_validation_classes(split, labels, dataset.meta["subject"],
+                                                        dataset.meta["replication"], val_classes, int(d))
+            images = bank.images(spec.modality, spec.kind, s.image_size,
+                                 np.concatenate([val.auxiliary, val.queries, val.references]))
+            cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last")
+            run_, _ = fit_spec(spec, images, labels, val, cfg)  # val: auxiliary = the rest, evaluation = held out
+            accs.append(run_.accuracy)
+        out.append(SearchResult(recipe, accs, time.perf_counter() - t0, describe(s.config), 1.0 / val_classes))
+    return out
+
+
+SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "std over draws", "draws", "chance",
+                 "seconds")
+
+
+def search_rows(results: Sequence[SearchResult]) -> list[list]:
+    """The search as a table (%): one row per recipe."""
+    return [[r.recipe.name, r.trunk, f"{r.recipe.image_size}px", r.recipe.epochs, round(percent(r.mean), 1),
+             round(percent(float(np.std(r.accuracies, ddof=1))) if len(r.accuracies) > 1 else 0.0, 1),
+             len(r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)] for r in results]
+
+
+def best_recipe(results: Sequence[SearchResult]) -> SearchResult:
+    """The highest mean validation accuracy; a tie goes to the faster (then the earlier) recipe."""
+    return min(results, key=lambda r: (-round(r.mean, 6), r.seconds))
+
+
 # -- cells and tables -----------------------------------------------------------------------------
 
 def _note(res: SpecResult) -> str:
@@ -791,5 +887,6 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "SIMITATE_ROWS", "SIMITATE_EVALUATION", "NTU_AUXILIARY_SIZES", "specs", "utd_arrays", "ntu_split",
            "ntu_protocol_rows", "cap_per_class", "utd_references", "simitate_split", "record_names", "regenerable", "split_for", "render_params",
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
-           "fit_spec", "run", "run_specs", "class_draws", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
+           "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
+           "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
            "DRAW_HEADER", "draw_rows", "UMAP_FIGURES", "umap_figures", "auxiliary_curves", "auxiliary_figure", "thesis_curves"]
