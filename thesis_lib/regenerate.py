@@ -22,6 +22,12 @@ the data folders it reads (``SHA256SUMS`` where present, else every file's name 
 ``--force`` runs it anyway. A run that was interrupted (killed, failed) is never taken as complete:
 the runner clears a notebook's record before executing it and writes it only after success.
 
+Parts. A notebook longer than a session (about an hour on the default CPU) is run in parts: its
+profile file maps part names to parameter overrides (``parts:``, :func:`thesis_lib.params.load_parts`),
+and each part is a job of its own, ``NN_name.<part>``: its executed notebook
+(``notebooks/NN_name.<part>.ipynb``), manifest, regenerated cells and record, so one part is
+skipped, rerun (``--only NN.<part>``) or timed without the others.
+
 Staged chapters. ``notebooks/staged/NN_*.ipynb`` are chapters whose code and smoke run are in
 place but whose default-profile results are not committed yet; ``--staged`` includes them, so
 ``make reproduce`` regenerates exactly what ``results/default`` holds.
@@ -398,6 +404,9 @@ skipping:  a notebook is skipped when its source, parameter files, environment.t
            thesis_lib files it imported, the resolved data root and the identity of the data
            it reads (each folder's SHA256SUMS, else file names and sizes) are unchanged since its
            last complete run; --force runs it anyway. An interrupted run is always rerun.
+parts:     a notebook whose profile file has `parts:` runs once per part, as NN_name.<part> (its own
+           executed notebook, manifest, cells and skip record); --only NN runs every part,
+           --only NN.<part> one of them
 outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html (the same, for
            any browser), tables/, figures/, regenerated/, manifest/, REPORT.md
 progress:  one line per notebook with its time and the time left (from the previous run), plus
@@ -414,7 +423,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--profile", default="default", choices=["smoke", "default", "thesis"],
                         help="which parameters to run with (see below; default: default)")
     parser.add_argument("--only", nargs="+", metavar="NAME",
-                        help="notebooks to run, by name (02_cnn_action_recognition) or number (02)")
+                        help="notebooks to run, by name (02_cnn_action_recognition) or number (02); "
+                             "one part of a notebook run in parts: NN.<part> (05.tables-6-1-6-2)")
     parser.add_argument("--results-base", default=None, help="write results/<profile>/ under this folder")
     parser.add_argument("--data-root", default=None,
                         help="folder with the real datasets (default: $THESIS_DATA_ROOT, else ../shared/data)")
