@@ -19,6 +19,7 @@ COMMANDS = {
     "regenerate": ("thesis_lib.regenerate", "execute the notebooks of a profile with papermill"),
     "compare": ("thesis_lib.thesis.compare", "compare regenerated tables with the thesis and write REPORT.md"),
     "segment": ("thesis_lib.segment", "write the predicted action segments of one PKU-MMD skeleton file"),
+    "ablate": ("thesis_lib.experiments.fused_scaling", "run an ablation that explains a gap to the thesis"),
 }
 
 

@@ -55,3 +55,13 @@ def test_ablation_trains_each_scaling_on_held_out_training_subjects(tmp_path):
     assert res[1].span["skeleton"] == pytest.approx(1.0)
     table = fs.rows(res)
     assert [row[0] for row in table] == list(fs.SCALINGS) and len(table[0]) == len(fs.HEADER)
+
+
+def test_the_command_line_explains_itself(capsys):
+    from thesis_lib.__main__ import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["ablate", "fused-scaling", "--help"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out
+    assert "--seeds" in out and "--val-fraction" in out and "training subjects held out" in out

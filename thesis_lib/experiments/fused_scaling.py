@@ -12,6 +12,12 @@ test subjects, so the ablation can decide a default without touching Table 3.4's
 
 Kept apart from ``representations/fusion.py`` and ``signal_images.py`` on purpose: it scales the
 samples before they reach the unchanged fusion and renderer.
+
+Measured on real UTD-MHAD (``python -m thesis_lib ablate fused-scaling``: notebook 02's chosen
+recipe, ImageNet Lite0, 64 px, 20 epochs, AdamW 1e-3 one-cycle, batch 32; 3 seeds; validation =
+the training subjects' 25 % held out by subject; one thread): the skeleton occupies 1.0 %
+of the colour range under whole-image scaling; validation accuracy 52.2 +- 6.9 % whole-image vs
+88.6 +- 1.4 % per-modality (about 5.7 min per scaling).
 """
 
 from __future__ import annotations
@@ -119,5 +125,42 @@ def rows(results: Sequence[AblationResult]) -> list[list]:
              round(percent(r.std), 1), len(r.accuracies), round(r.seconds, 1)] for r in results]
 
 
+# -- command line: python -m thesis_lib ablate fused-scaling ------------------------------------------
+
+def configure(parser) -> None:
+    parser.description = ("Ablations that explain a gap to the thesis, on validation splits carved from the "
+                          "training data (never the test split); prints the table as JSON.")
+    sub = parser.add_subparsers(dest="ablation", required=True)
+    p = sub.add_parser("fused-scaling", help="Table 3.4's dense fused rows: whole-image vs per-modality value scaling")
+    p.add_argument("--data-root", default=None, help="folder with utd_mhad/ (default: $THESIS_DATA_ROOT, else ../shared/data)")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="training seeds (default: 0 1 2)")
+    p.add_argument("--epochs", type=int, default=20, help="epochs per run (default: 20, notebook 02's recipe)")
+    p.add_argument("--image-size", type=int, default=64, help="square input in px (default: 64)")
+    p.add_argument("--arch", default="efficientnet_lite0", help="classifier (default: efficientnet_lite0)")
+    p.add_argument("--weights", default="imagenet", help="'imagenet' (the Lite wheel), a local state dict, or 'none'")
+    p.add_argument("--val-fraction", type=float, default=0.25, help="training subjects held out (default: 0.25)")
+
+
+def run(args) -> int:
+    import json
+
+    from ..data import registry
+    from ..training.classification import TrainConfig
+    from .signal_images import prepare
+
+    utd = prepare(registry.open_dataset("utd_mhad", args.data_root, require_real=True), "cross_subject")
+    cfg = TrainConfig(arch=args.arch, weights_path=None if args.weights == "none" else args.weights,
+                      max_epochs=args.epochs, min_epochs=args.epochs, optimizer="adamw", lr=1e-3, schedule="onecycle",
+                      weight_decay=0.01, batch_size=32, selection="last", recalibrate_bn=True, num_workers=0,
+                      early_stopping_patience=None)
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as logs:
+        res = ablation(utd, cfg, image_size=args.image_size, seeds=args.seeds, log_dir=logs,
+                       val_fraction=args.val_fraction)
+    print(json.dumps({"header": list(HEADER), "rows": rows(res)}, indent=1))
+    return 0
+
+
 __all__ = ["SCALINGS", "MODALITIES", "unit_range", "fused_samples", "colour_span", "AblationResult", "ablation",
-           "HEADER", "rows"]
+           "HEADER", "rows", "configure", "run"]
