@@ -1,5 +1,8 @@
-# Notebook 04 (Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the `default`
-# profile (CPU, 2 cores, one run of under an hour: the recipe search, then every table).
+# Notebook 04 (staged; Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the
+# `default` profile. Measured with one thread beside other jobs: the recipe search 18 min, Tables
+# 5.3-5.5 with the chosen recipe (ResNet-18, 32 px, 20 epochs) 36 min, the class draws 17 min;
+# the NTU-120 stand-in tables at 20 epochs ran 3.4 and 7.5 min for their first two runs of 13, so
+# the whole run does not fit an hour: it needs parts (and a shorter NTU stand-in schedule).
 # Deviations from the thesis protocol (§5.5.1), for the CPU budget: the trunk, image size and
 # epochs are chosen by the recipe search below on held-out auxiliary actions (candidates:
 # ResNet-18 from random init, since no ImageNet resnet18 weights can be obtained offline, and the
@@ -13,7 +16,7 @@ data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds the class draws, the validation carve-out, stand-ins and UMAP
 require_real: false            # true: an absent dataset is an error instead of a synthetic stand-in
-part: null                     # the runner sets it from a profile's `parts` (none here: one run)
+part: null                     # the runner sets it from a profile's `parts`
 allow_synthetic: true          # NTU-120 skeletons are absent here: run its stand-in (marked synthetic)
 tables: ["5.1", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.10"]  # 5.2 and 5.9 (NTU stand-in ablations, 30 runs) only in thesis
 rows_per_table: null           # null: every row of each table

@@ -243,7 +243,7 @@ def test_parameters_cell_matches_the_schema():
     from thesis_lib import params as PR
     from thesis_lib.config import REPO_ROOT
 
-    book = nbformat.read(str(REPO_ROOT / "notebooks" / "04_one_shot_dml.ipynb"), as_version=4)
+    book = nbformat.read(str(REPO_ROOT / "notebooks" / "staged" / "04_one_shot_dml.ipynb"), as_version=4)
     (cell,) = [c for c in book.cells if "parameters" in c.metadata.get("tags", [])]
     assert all(not c.get("outputs") for c in book.cells if c.cell_type == "code")
     keys = {t.id: ast.literal_eval(n.value) for n in ast.parse(cell.source).body if isinstance(n, ast.Assign)
