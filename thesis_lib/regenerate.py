@@ -305,7 +305,8 @@ def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: b
     except pm.PapermillExecutionError as e:
         tmp.replace(failed)
         _html(failed)
-        raise NotebookFailed(f"{name}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
+        label = nb.name if name == nb.stem else f"{nb.name} (part {name[len(nb.stem) + 1:]})"
+        raise NotebookFailed(f"{label}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
     finally:
         tail.stop()
     # Provenance of the executed notebook, next to papermill's own parameters record.
