@@ -1,8 +1,9 @@
 # Notebook 04 (staged; Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the
 # `default` profile. Measured with one thread beside other jobs: the recipe search 18 min, Tables
 # 5.3-5.5 with the chosen recipe (ResNet-18, 32 px, 20 epochs) 36 min, the class draws 17 min;
-# the NTU-120 stand-in tables at 20 epochs ran 3.4 and 7.5 min for their first two runs of 13, so
-# the whole run does not fit an hour: it needs parts (and a shorter NTU stand-in schedule).
+# the NTU-120 stand-in tables at 20 epochs ran 3.4 and 7.5 min for their first two runs of 13 while
+# the test suite shared the cores (alone, the 40-class run takes ~40 s: ~10 min for all 13). About
+# 80 min in one run with one thread: it needs two parts of under an hour.
 # Deviations from the thesis protocol (§5.5.1), for the CPU budget: the trunk, image size and
 # epochs are chosen by the recipe search below on held-out auxiliary actions (candidates:
 # ResNet-18 from random init, since no ImageNet resnet18 weights can be obtained offline, and the
