@@ -82,7 +82,7 @@ def test_base_defaults_and_overrides_are_minimal_and_explained(name):
             assert override.get("require_real") is True, f"{path}: the thesis profile must set require_real: true"
 
 
-def test_parts_expand_into_one_validated_parameter_set_each(params_dir):
+def test_parts_are_refused_for_a_notebook_without_a_part_parameter(params_dir):
     # 06_simitate has no part field: parts there are refused, naming the file
     _append(params_dir / "smoke" / "06_simitate.yaml", "parts: {a: {seed: 1}}\n")
     with pytest.raises(P.ParamsError, match=r"smoke/06_simitate.yaml.*no 'part' parameter"):

@@ -83,7 +83,7 @@ def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_pat
     root = base / "smoke"
     # what params.load_parts gives for a profile file with `parts: {a: {}, b: {}}`
     monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
-        rg._make_job(nb, profile, root, f"{nb.stem}.{p}", {"part": p}) for p in ("a", "b")])
+        rg._make_job(nb, profile, root, p, {"part": p}) for p in ("a", "b")])
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
     for p in ("a", "b"):
         executed = nbformat.read(str(root / "notebooks" / f"01_parted.{p}.ipynb"), as_version=4)
@@ -164,7 +164,7 @@ def test_thesis_profile_without_data_fails_at_once_naming_every_missing_folder(t
     assert main(["regenerate", "--profile", "thesis", "--only", "06", "--data-root", str(empty),
                  "--results-base", str(tmp_path / "r")]) == 2
     assert f"{empty.resolve()}/simitate: should contain" in capsys.readouterr().err
-    jobs = [rg._job(nb, "default", tmp_path / "r") for nb in rg.notebooks()]
+    jobs = [j for nb in rg.notebooks() for j in rg.jobs_for(nb, "default", tmp_path / "r")]
     rg.check_data(jobs, empty.resolve())
     with pytest.raises(rg.DataMissing, match="--data-root .*/nowhere: no such folder"):
         rg.regenerate("smoke", base=tmp_path / "r", data_root=str(tmp_path / "nowhere"))

@@ -322,26 +322,7 @@ def fields(notebook: str) -> dict[str, Any]:
 
 def load_params(notebook: str, profile: str) -> dict:
     """The validated parameters of ``notebook`` in ``profile``: base merged with the profile's override."""
-    check_profile(profile)
-    types_ = fields(notebook)
-    base_file, override_file = base_path(notebook), override_path(notebook, profile)
-    base = _read(base_file)
-    override = _read(override_file)
-    base.pop(PARTS, None)
-    override.pop(PARTS, None)
-    for path, doc in ((base_file, base), (override_file, override)):
-        for key, value in doc.items():
-            if key not in types_:
-                close = difflib.get_close_matches(str(key), types_, n=1, cutoff=0.0)
-                raise ParamsError(f"{path}: unknown parameter {key!r}"
-                                  + (f" (did you mean {close[0]!r}?)" if close else ""))
-            _check(path, key, value, types_[key])
-    missing = [k for k in types_ if k not in base]
-    if missing:
-        raise ParamsError(f"{base_file}: missing parameter(s) {missing} (the base gives every parameter a default)")
-    if override.get("profile", profile) != profile:
-        raise ParamsError(f"{override_file}: profile {override['profile']!r}, but the file is for {profile!r}")
-    return {**base, **override, "profile": profile}
+    return _load(notebook, profile)[0]
 
 
 def load_parts(notebook: str, profile: str) -> dict[str, dict]:
@@ -350,31 +331,54 @@ def load_parts(notebook: str, profile: str) -> dict[str, dict]:
     The profile's ``parts`` replaces the base's. Every override is checked like a parameters
     file's keys; a notebook without a ``part`` field cannot have parts.
     """
-    params = load_params(notebook, profile)
-    types_ = fields(notebook)
-    base_file, override_file = base_path(notebook), override_path(notebook, profile)
-    override = _read(override_file)
-    path, parts = (override_file, override[PARTS]) if PARTS in override else (base_file, _read(base_file).get(PARTS))
+    params, types_, (path, parts) = _load(notebook, profile)
     if not parts:
         return {}
     if "part" not in types_:
         raise ParamsError(f"{path}: {PARTS} given, but notebook {notebook!r} has no 'part' parameter")
     if not isinstance(parts, dict):
         raise ParamsError(f"{path}: {PARTS} must map part names to parameter overrides")
+    settable = {k: t for k, t in types_.items() if k not in ("profile", "part")}  # the runner sets those
     out = {}
     for name, overrides in parts.items():
         if not isinstance(name, str) or not PART_NAME.match(name):
             raise ParamsError(f"{path}: part name {name!r} must be lower-case letters, digits and '-'")
         if not isinstance(overrides, dict):
             raise ParamsError(f"{path}: part {name!r} must map parameter names to values")
-        for key, value in overrides.items():
-            if key not in types_ or key in ("profile", "part"):
-                close = difflib.get_close_matches(str(key), types_, n=1, cutoff=0.0)
-                raise ParamsError(f"{path}: part {name!r}: unknown parameter {key!r}"
-                                  + (f" (did you mean {close[0]!r}?)" if close else ""))
-            _check(path, key, value, types_[key])
+        _check_keys(path, overrides, settable, where=f"part {name!r}: ")
         out[name] = {**params, **overrides, "part": name}
     return out
+
+
+def _load(notebook: str, profile: str) -> tuple[dict, dict[str, Any], tuple[Path, Any]]:
+    """Read base and override once: the validated parameters, the schema's types, and
+    ``(file, parts)`` of the ``parts`` that applies (the override's, else the base's; None)."""
+    check_profile(profile)
+    types_ = fields(notebook)
+    base_file, override_file = base_path(notebook), override_path(notebook, profile)
+    base = _read(base_file)
+    override = _read(override_file)
+    own_parts = PARTS in override  # a profile's parts (even empty) replace the base's
+    base_parts, override_parts = base.pop(PARTS, None), override.pop(PARTS, None)
+    for path, doc in ((base_file, base), (override_file, override)):
+        _check_keys(path, doc, types_)
+    missing = [k for k in types_ if k not in base]
+    if missing:
+        raise ParamsError(f"{base_file}: missing parameter(s) {missing} (the base gives every parameter a default)")
+    if override.get("profile", profile) != profile:
+        raise ParamsError(f"{override_file}: profile {override['profile']!r}, but the file is for {profile!r}")
+    parts = (override_file, override_parts) if own_parts else (base_file, base_parts)
+    return {**base, **override, "profile": profile}, types_, parts
+
+
+def _check_keys(path: Path, doc: dict, types_: dict[str, Any], where: str = "") -> None:
+    """Every key of ``doc`` is one of ``types_`` (else an error naming the closest) and of its type."""
+    for key, value in doc.items():
+        if key not in types_:
+            close = difflib.get_close_matches(str(key), types_, n=1, cutoff=0.0)
+            raise ParamsError(f"{path}: {where}unknown parameter {key!r}"
+                              + (f" (did you mean {close[0]!r}?)" if close else ""))
+        _check(path, key, value, types_[key])
 
 
 def _read(path: Path) -> dict:

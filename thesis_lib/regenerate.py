@@ -104,10 +104,12 @@ class Job:
     reads: tuple[str, ...]      # needs + optional folders: fingerprinted
     param_files: tuple[Path, ...]
     state: Path
-    name: str = ""              # NN_name, or NN_name.<part>: the name of its outputs and records
+    part: str | None = None     # the part of a notebook run in parts
 
-    def __post_init__(self):
-        self.name = self.name or self.nb.stem
+    @property
+    def name(self) -> str:
+        """``NN_name``, or ``NN_name.<part>``: the name of its outputs and records."""
+        return part_name(self.nb, self.part)
 
     @property
     def last(self) -> dict:
@@ -117,33 +119,33 @@ class Job:
             return {}
 
 
-def _job(nb: Path, profile: str, root: Path) -> Job:
-    """The notebook as one run (its parts ignored): see :func:`jobs_for`."""
-    return _make_job(nb, profile, root, nb.stem, None)
+def part_name(nb: Path, part: str | None) -> str:
+    return f"{nb.stem}.{part}" if part else nb.stem
+
+
+def _has_schema(nb: Path) -> bool:
+    """A notebook under notebooks/ must have a schema; one elsewhere (a test's) may run with the common ones."""
+    return nb.stem in P.SCHEMAS or nb.parent.resolve() == NOTEBOOK_DIR.resolve()
 
 
 def jobs_for(nb: Path, profile: str, root: Path) -> list[Job]:
-    """One job per part of ``nb`` in ``profile`` (:func:`thesis_lib.params.load_parts`), else one.
-
-    A notebook under notebooks/ must have a schema; one elsewhere (a test's) may run with the common ones.
-    """
-    if nb.stem in P.SCHEMAS or nb.parent.resolve() == NOTEBOOK_DIR.resolve():
-        parts = P.load_parts(nb.stem, profile)
-        if parts:
-            return [_make_job(nb, profile, root, f"{nb.stem}.{part}", params) for part, params in parts.items()]
-    return [_make_job(nb, profile, root, nb.stem, None)]
+    """One job per part of ``nb`` in ``profile`` (:func:`thesis_lib.params.load_parts`), else one."""
+    parts = P.load_parts(nb.stem, profile) if _has_schema(nb) else {}
+    if parts:
+        return [_make_job(nb, profile, root, part, params) for part, params in parts.items()]
+    return [_make_job(nb, profile, root)]
 
 
-def _make_job(nb: Path, profile: str, root: Path, name: str, params: dict | None) -> Job:
-    state = root / ".state" / f"{name}.json"
-    if nb.stem in P.SCHEMAS or nb.parent.resolve() == NOTEBOOK_DIR.resolve():
+def _make_job(nb: Path, profile: str, root: Path, part: str | None = None, params: dict | None = None) -> Job:
+    state = root / ".state" / f"{part_name(nb, part)}.json"
+    if _has_schema(nb):
         schema = P.schema(nb.stem)
         files = (P.base_path(nb.stem), P.override_path(nb.stem, profile))
         params = params if params is not None else P.load_params(nb.stem, profile)
         needs = schema.needs(params)
         return Job(nb, params, needs, tuple(dict.fromkeys(needs + tuple(schema.OPTIONAL_DATASETS))), files, state,
-                   name)
-    return Job(nb, params or {}, (), (), (), state, name)
+                   part)
+    return Job(nb, params or {}, (), (), (), state, part)
 
 
 def select(jobs: list[Job], only: list[str] | None) -> list[Job]:
@@ -158,8 +160,7 @@ def select(jobs: list[Job], only: list[str] | None) -> list[Job]:
 
     def keys(job: Job) -> set[str]:
         stem, number = job.nb.stem, job.nb.stem.split("_", 1)[0]
-        part = job.name[len(stem) + 1:] if job.name != stem else None
-        return {stem, number} | ({f"{stem}.{part}", f"{number}.{part}"} if part else set())
+        return {stem, number} | ({f"{stem}.{job.part}", f"{number}.{job.part}"} if job.part else set())
 
     chosen = [j for j in jobs if keys(j) & (whole | set(wanted))]
     unknown = [w for w in wanted if not any(w in keys(j) for j in jobs)]
@@ -282,12 +283,12 @@ def _relative(path: Path | str | None, start: Path) -> str | None:
     return os.path.relpath(Path(path).resolve(), Path(start).resolve())
 
 
-def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool, name: str | None = None) -> Path:
+def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool, part: str | None = None) -> Path:
     """Run ``nb`` with ``params`` into ``results/<profile>/notebooks/<name>.ipynb`` (``name``: the
     notebook's stem, or ``NN_name.<part>``; a failure: ``<name>.FAILED.ipynb``)."""
     import papermill as pm
 
-    name = name or nb.stem
+    name = part_name(nb, part)
     root = results_dir(profile, base)
     out = root / "notebooks" / f"{name}.ipynb"
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -305,7 +306,7 @@ def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: b
     except pm.PapermillExecutionError as e:
         tmp.replace(failed)
         _html(failed)
-        label = nb.name if name == nb.stem else f"{nb.name} (part {name[len(nb.stem) + 1:]})"
+        label = f"{nb.name} (part {part})" if part else nb.name
         raise NotebookFailed(f"{label}: cell {e.exec_count} raised {e.ename}: {e.evalue}") from None
     finally:
         tail.stop()
@@ -370,7 +371,7 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
         params = {**job.params, "profile": profile, "results_base": _relative(base, job.nb.parent),
                   "data_root": _relative(resolved, job.nb.parent)}
         t0 = time.perf_counter()
-        execute(job.nb, profile, base, params, progress, name)
+        execute(job.nb, profile, base, params, progress, job.part)
         seconds = round(time.perf_counter() - t0, 1)
         finished.add(name)
         atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, profile, root, resolved),
