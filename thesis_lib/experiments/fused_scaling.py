@@ -22,6 +22,8 @@ of the colour range under whole-image scaling; validation accuracy 52.2 +- 6.9 %
 
 from __future__ import annotations
 
+import dataclasses
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -79,20 +81,23 @@ class AblationResult:
 
     @property
     def mean(self) -> float:
-        return float(np.mean(self.accuracies))
+        return self._mean_std()[0]
 
     @property
     def std(self) -> float:
-        return float(np.std(self.accuracies, ddof=1)) if len(self.accuracies) > 1 else 0.0
+        return self._mean_std()[1]
+
+    def _mean_std(self) -> tuple[float, float]:
+        # imported here: training.classification pulls in torch, which `ablate --help` need not load
+        from ..training.classification import mean_std
+
+        return mean_std(self.accuracies)
 
 
 def ablation(prepared, config, *, image_size: int, seeds: Sequence[int], log_dir: str | Path,
              val_fraction: float = 0.25, seed: int = 0, scalings: Sequence[str] = SCALINGS) -> list[AblationResult]:
     """Dense fused images under each scaling, trained on the training subjects less the held-out
     ones (``holdout`` by subject) and scored on those, once per seed (final epoch)."""
-    import dataclasses
-    import time
-
     from ..data.splits import holdout
     from ..progress import steps
     from .signal_images import build_images, run_row

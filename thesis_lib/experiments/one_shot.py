@@ -55,6 +55,7 @@ import numpy as np
 from ..data import one_shot as protocols
 from ..data import splits
 from ..data.one_shot import OneShotSplit
+from ..training.classification import mean_std
 from ..training.metric_learning import MetricLearningConfig, OneShotRunResult
 from .base import Cell, RowSpec, percent
 
@@ -518,11 +519,11 @@ class SpecResult:
 
     @property
     def mean(self) -> float:
-        return float(np.mean(self.accuracies))
+        return mean_std(self.accuracies)[0]
 
     @property
     def std(self) -> float:
-        return float(np.std(self.accuracies, ddof=1)) if len(self.accuracies) > 1 else 0.0
+        return mean_std(self.accuracies)[1]
 
     @property
     def chance(self) -> float:
@@ -689,7 +690,11 @@ class SearchResult:
 
     @property
     def mean(self) -> float:
-        return float(np.mean(self.accuracies))
+        return mean_std(self.accuracies)[0]
+
+    @property
+    def std(self) -> float:
+        return mean_std(self.accuracies)[1]
 
 
 def search_spec() -> OneShotSpec:
@@ -737,8 +742,8 @@ SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "s
 def search_rows(results: Sequence[SearchResult]) -> list[list]:
     """The search as a table (%): one row per recipe."""
     return [[r.recipe.name, r.trunk, f"{r.recipe.image_size}px", r.recipe.epochs, round(percent(r.mean), 1),
-             round(percent(float(np.std(r.accuracies, ddof=1))) if len(r.accuracies) > 1 else 0.0, 1),
-             len(r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)] for r in results]
+             round(percent(r.std), 1), len(r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)]
+            for r in results]
 
 
 def best_recipe(results: Sequence[SearchResult]) -> SearchResult:
@@ -799,7 +804,7 @@ def draw_rows(fixed: Mapping[OneShotSpec, SpecResult], draws: Mapping[OneShotSpe
         a = np.asarray(d.accuracies)
         rows.append([s.row, s.column, None if f is None else round(percent(f.mean), 1),
                      None if f is None else round(percent(f.std), 1), None if f is None else len(f.accuracies),
-                     round(percent(a.mean()), 1), round(percent(a.std(ddof=1)) if len(a) > 1 else 0.0, 1),
+                     round(percent(d.mean), 1), round(percent(d.std), 1),
                      round(percent(a.min()), 1), round(percent(a.max()), 1), len(a), d.source])
     return rows
 
