@@ -1,9 +1,9 @@
-# Notebook 04 (staged; Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the
-# `default` profile. Measured with one thread beside other jobs: the recipe search 18 min, Tables
-# 5.3-5.5 with the chosen recipe (ResNet-18, 32 px, 20 epochs) 36 min, the class draws 17 min;
-# the NTU-120 stand-in tables at 20 epochs ran 3.4 and 7.5 min for their first two runs of 13 while
-# the test suite shared the cores (alone, the 40-class run takes ~40 s: ~10 min for all 13). About
-# 80 min in one run with one thread: it needs two parts of under an hour.
+# Notebook 04 (Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the `default`
+# profile, which runs in three parts (params/default/04_one_shot_dml.yaml): the recipe search once,
+# then the UTD-MHAD tables and the NTU-120 stand-in tables with the recipe it chose, written below
+# (trunk, image_size, epochs) so that no part repeats the search. Measured with one thread: the
+# search 18 min, Tables 5.3-5.5 with the chosen recipe 36 min, the class draws 17 min, the NTU-120
+# stand-in tables ~10 min.
 # Deviations from the thesis protocol (§5.5.1), for the CPU budget: the trunk, image size and
 # epochs are chosen by the recipe search below on held-out auxiliary actions (candidates:
 # ResNet-18 from random init, since no ImageNet resnet18 weights can be obtained offline, and the
@@ -27,7 +27,8 @@ draws: [0, 1, 2]               # random class draws of Table 5.3 (random_class_s
 draw_columns: ["Skl."]         # the Table 5.3 columns that get the draws
 # Recipe search (notebook section "Recipe search"): SL-DML on Table 5.3's auxiliary actions 1-23
 # less 8 held out, one-shot accuracy on those 8 (chance 12.5 %), 3 held-out draws; the best mean
-# trains every table (trunk, image_size and epochs below are then unused). A first probe, 2 draws,
+# trains every table of the same run (the default's parts run the search alone and train with the
+# fixed recipe below, which is the search's choice: tests/experiments check it against the table). A first probe, 2 draws,
 # one thread beside another job: ResNet-18 random 32 px 3 ep 63.1 % (40 s), 10 ep 68.4 % (73 s),
 # 64 px 10 ep 58.0 %, 64 px 20 ep 66.9 % (239 s; bf16 60.0 %, 212 s), Lite0 ImageNet 64 px 20 ep
 # 62.7 % (321 s), Lite2 ImageNet 64 px 20 ep 60.6 % (440 s): the draws differ by up to 20 pp, more
@@ -40,10 +41,12 @@ recipes:                       # candidates (one_shot.Recipe: name, trunk, weigh
   - {name: "Lite0 ImageNet, 64 px, 20 ep", trunk: efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 20}
 search_val_classes: 8          # auxiliary actions held out per draw (15 train)
 search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
-trunk: resnet18                # used where `recipes` is empty; "efficientnet_lite0/2" with weights_path "imagenet"
+# The fixed recipe (where `recipes` is empty): the default's is the search's choice, "ResNet-18
+# random, 32 px, 20 ep" (results/default/tables/5_recipe_search.md).
+trunk: resnet18                # "efficientnet_lite0/1/2" with weights_path "imagenet"
 weights_path: null             # null: random init; "imagenet" for the Lite wheels; or a local state dict
 image_size: 32                 # px (square); the thesis' 224 is too slow for a CPU
-epochs: 3                      # the thesis trains 100 (200 for Table 5.9: doubled automatically)
+epochs: 20                     # the thesis trains 100 (200 for Table 5.9: doubled automatically)
 optimizer: adamw               # the thesis' rmsprop at lr 1e-6 is for fine-tuning pretrained weights over 100 epochs
 lr: 0.001                      # AdamW's usual rate with the one-cycle schedule
 schedule: one_cycle            # OneCycleLR peaking at lr (short runs); the thesis has none
@@ -56,6 +59,7 @@ utd_per_class: null            # null: every UTD-MHAD sample (32 per class)
 ntu_scale: 0.01                # NTU-120 stand-in size as a fraction of the release (about 10 per class)
 ntu_per_class: 6               # NTU-120 samples per class (the exemplars always kept); null: all
 umap_figures: true             # UMAP of the evaluation embeddings (Figs. 5.9, 5.11, 5.14 analogues)
+threads: null                  # null: torch's default CPU threads
 num_workers: 0                 # DataLoader processes; 0 on a 2-core CPU (workers only compete)
 accelerator: auto              # Lightning's Trainer(accelerator=...)
 devices: auto                  # Lightning's Trainer(devices=...)

@@ -192,6 +192,7 @@ class OneShotDml(NotebookParams):
     ntu_scale: float
     ntu_per_class: int | None
     umap_figures: bool
+    threads: int | None  # torch CPU threads (None: torch's default)
     num_workers: int
     accelerator: str
     devices: int | str | list[int]

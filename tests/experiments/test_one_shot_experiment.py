@@ -260,3 +260,32 @@ def test_parameters_cell_matches_the_schema():
         override = yaml.safe_load(PR.override_path("04_one_shot_dml", profile).read_text())
         assert not [k for k, v in override.items() if k not in ("profile", PR.PARTS) and base[k] == v], profile
     assert override["require_real"] is True and base["require_real"] is False
+
+
+def test_default_parts_train_with_the_recipe_the_committed_search_chose():
+    # The default runs the search in its own part and writes its choice into the parameters, so
+    # the other parts need not repeat it: this fails when the search's record and the parameters part.
+    import csv
+
+    from thesis_lib import params as PR
+    from thesis_lib.config import REPO_ROOT
+
+    parts = PR.load_parts("04_one_shot_dml", "default")
+    record = REPO_ROOT / "results" / "default" / "tables" / "5_recipe_search.csv"
+    with record.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    # best_recipe's rule: highest mean, a tie to the faster
+    best = min(rows, key=lambda r: (-float(r["validation accuracy"]), float(r["seconds"])))
+    searched = {r["name"]: dml.Recipe.from_params(r) for r in parts["search"]["recipes"]}
+    assert set(searched) == {r["recipe"] for r in rows}
+    recipe = searched[best["recipe"]]
+    for name in ("utd", "ntu"):
+        p = parts[name]
+        assert p["recipes"] == [], name
+        assert (p["trunk"], p["weights_path"]) == ((recipe.trunk, recipe.weights_path) if recipe.trunk
+                                                   else (p["trunk"], p["weights_path"])), name
+        assert (p["image_size"], p["epochs"]) == (recipe.image_size, recipe.epochs), name
+        assert all(p[k] == v for k, v in recipe.fields.items()), name
+    # the two training parts cover the profile's tables once; the search part trains none
+    whole = PR.load_params("04_one_shot_dml", "default")["tables"]
+    assert parts["search"]["tables"] == [] and sorted(parts["utd"]["tables"] + parts["ntu"]["tables"]) == sorted(whole)
