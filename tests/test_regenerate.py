@@ -1,5 +1,6 @@
 """The papermill runner: executes notebooks, records provenance, skips unchanged ones, names failing cells."""
 
+import dataclasses
 import json
 import os
 import signal
@@ -177,7 +178,7 @@ def test_fingerprint_follows_the_resolved_data_root_and_the_data_files(tmp_path)
     results = tmp_path / "results"
     (results / "manifest").mkdir(parents=True)
     (results / "manifest" / "01_x.json").write_text(json.dumps({"modules": []}))
-    job = rg.Job(nb, {}, ("utd_mhad",), ("utd_mhad", "aril"), (), results / ".state" / "01_x.json")
+    job = rg.Job(nb, {}, ("utd_mhad",), ("utd_mhad", "aril"), results / ".state" / "01_x.json")
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir(), b.mkdir()
 
@@ -208,6 +209,32 @@ def test_fingerprint_follows_the_resolved_data_root_and_the_data_files(tmp_path)
     assert len(set(seen)) == len(seen), seen
     job.nb.write_text(job.nb.read_text() + " ")
     assert fp(a) != seen[-1]
+
+
+def test_fingerprint_follows_parameter_values_per_part_and_not_where_the_notebook_lies(tmp_path):
+    results = tmp_path / "results"
+    (results / "manifest").mkdir(parents=True)
+    jobs = rg.jobs_for(rg.NOTEBOOK_DIR / "05_detr_segmentation.ipynb", "default", results)
+    for job in jobs:
+        (results / "manifest" / f"{job.name}.json").write_text(json.dumps({"modules": ["thesis_lib/config.py"]}))
+    a, b = jobs
+
+    def fp(job):
+        return rg.fingerprint(job, "default", results, None)
+
+    before = fp(a)
+    b.params["epochs"] += 1
+    assert fp(a) == before, "another part's parameters do not touch this part's record"
+    a.params["epochs"] += 1
+    assert fp(a) != before, "a parameter value does"
+    # a notebook promoted from staged/ to notebooks/ (same bytes) keeps its record; edited, it does not
+    for folder in ("staged", "promoted"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / a.nb.name).write_bytes(a.nb.read_bytes())
+    moved = [dataclasses.replace(a, nb=tmp_path / f / a.nb.name) for f in ("staged", "promoted")]
+    assert fp(moved[0]) == fp(moved[1]) == fp(a)
+    moved[1].nb.write_bytes(a.nb.read_bytes() + b" ")
+    assert fp(moved[1]) != fp(a)
 
 
 def test_runner_reruns_when_the_data_root_changes(tmp_path, monkeypatch, capsys):

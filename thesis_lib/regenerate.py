@@ -102,7 +102,6 @@ class Job:
     params: dict
     needs: tuple[str, ...]      # folders checked where require_real
     reads: tuple[str, ...]      # needs + optional folders: fingerprinted
-    param_files: tuple[Path, ...]
     state: Path
     part: str | None = None     # the part of a notebook run in parts
 
@@ -140,12 +139,10 @@ def _make_job(nb: Path, profile: str, root: Path, part: str | None = None, param
     state = root / ".state" / f"{part_name(nb, part)}.json"
     if _has_schema(nb):
         schema = P.schema(nb.stem)
-        files = (P.base_path(nb.stem), P.override_path(nb.stem, profile))
         params = params if params is not None else P.load_params(nb.stem, profile)
         needs = schema.needs(params)
-        return Job(nb, params, needs, tuple(dict.fromkeys(needs + tuple(schema.OPTIONAL_DATASETS))), files, state,
-                   part)
-    return Job(nb, params or {}, (), (), (), state, part)
+        return Job(nb, params, needs, tuple(dict.fromkeys(needs + tuple(schema.OPTIONAL_DATASETS))), state, part)
+    return Job(nb, params or {}, (), (), state, part)
 
 
 def select(jobs: list[Job], only: list[str] | None) -> list[Job]:
@@ -188,15 +185,23 @@ def data_identity(root: Path | None, folders: tuple[str, ...]) -> dict[str, str]
 
 
 def fingerprint(job: Job, profile: str, root: Path, data_root: Path | None) -> str | None:
-    """Hash of everything the last run of ``job`` depended on, or None if it never completed."""
+    """Hash of everything the last run of ``job`` depended on, or None if it never completed.
+
+    What is hashed is what can change a result: the notebook's bytes (under its file name, so a
+    notebook promoted from ``staged/`` keeps its record), its resolved parameters (values, not the
+    parameter files: a comment, or another part's overrides, change nothing), the environment pins,
+    the library files it imported (by repository-relative path), the data root and the data.
+    """
     manifest = root / "manifest" / f"{job.name}.json"
     if not manifest.exists():
         return None
     modules = json.loads(manifest.read_text()).get("modules", [])
     h = hashlib.sha256(json.dumps({"profile": profile, "data_root": str(data_root) if data_root else None,
-                                   "data": data_identity(data_root, job.reads)}, sort_keys=True).encode())
-    for p in [job.nb, *job.param_files, REPO_ROOT / "environment.txt"] + [REPO_ROOT / m for m in modules]:
-        h.update(p.as_posix().encode())
+                                   "data": data_identity(data_root, job.reads), "params": job.params},
+                                  sort_keys=True, default=str).encode())
+    for key, p in [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
+            [(m, REPO_ROOT / m) for m in modules]:
+        h.update(key.encode())
         h.update(p.read_bytes() if p.exists() else b"<missing>")
     return h.hexdigest()
 
@@ -402,8 +407,8 @@ profiles (params/NN_name.yaml is the base, params/<profile>/NN_name.yaml what a 
   thesis   the thesis protocol on the real datasets (GPU); require_real is set, so missing data
            folders are an error, reported all at once before any notebook runs
 
-skipping:  a notebook is skipped when its source, parameter files, environment.txt, the
-           thesis_lib files it imported, the resolved data root and the identity of the data
+skipping:  a notebook is skipped when its source, its parameter values (comments in the
+           parameter files do not count), environment.txt, the thesis_lib files it imported, the resolved data root and the identity of the data
            it reads (each folder's SHA256SUMS, else file names and sizes) are unchanged since its
            last complete run; --force runs it anyway. An interrupted run is always rerun.
 parts:     a notebook whose profile file has `parts:` runs once per part, as NN_name.<part> (its own
