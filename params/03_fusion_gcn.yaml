@@ -1,9 +1,11 @@
 # Notebook 03 (Chapter 4, Fusion-GCN, Tables 4.1-4.3): every parameter with its default, i.e. the
 # `default` profile: the six Skeleton/IMU rows of Table 4.1 on the real UTD-MHAD data, cross-subject
 # (odd subjects train, even test), single-stream AGCN of the thesis width (3,454,099 / 3,456,631
-# parameters). Budget (CPU, about 2 h 10 min: probe ~7 min, then three parts of under 1 h; estimate in
-# the notebook intro, from 24 s per epoch at T = 64 bf16 on an idle 2-core machine):
-# 3 seeds for Skeleton and Skeleton + IMU (Center), 1 seed for the other four rows. The thesis's
+# parameters). Budget (CPU, two parts, params/default/03_fusion_gcn.yaml; measured ~20 s per epoch at
+# T = 64 in bf16 on an otherwise idle 2-core machine, 6x slower beside another training job): the
+# part `headline`, 3 seeds each for Skeleton and Skeleton + IMU (Center), 1 h 28 min (its first run
+# shared the cores for 20 min; alone ~65 min); the part `others`, 1 seed for the other four rows and
+# the preprocessing probe. The thesis's
 # 60 epochs at T = 128 (~40 min per run even in bf16 on this CPU) do not fit, so the runs are
 # shorter with the same schedule shape: T = 64, 30 epochs, three cosine cycles (warm restarts
 # every 10, as 20/40 of 60), Adam 1e-3, weight decay 0.01, batch 8, bf16 autocast, final epoch.

@@ -203,7 +203,7 @@ class OneShotDml(NotebookParams):
 
 @dataclass(frozen=True)
 class FusionGcn(NotebookParams):
-    """03_fusion_gcn (staged): Chapter 4, Fusion-GCN on UTD-MHAD (Tables 4.1-4.3)."""
+    """03_fusion_gcn: Chapter 4, Fusion-GCN on UTD-MHAD (Tables 4.1-4.3)."""
 
     part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
 

@@ -1,0 +1,12 @@
+arch: efficientnet_b2
+dropout: null
+lr: 0.001
+lr_gamma: 0.1
+lr_step_epochs: 30
+momentum: 0.9
+num_classes: 27
+optimizer: adam
+restart_epochs: 10
+schedule: step
+weight_decay: 0.01
+weights_path: null
