@@ -14,6 +14,7 @@ data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds the protocol subsets, stand-ins and the recipe search
 require_real: false            # true: an absent dataset is an error instead of a synthetic stand-in
+part: null                     # the runner sets it from the profile's `parts` (null: the whole notebook)
 allow_synthetic: true          # an absent dataset runs its synthetic stand-in (marked synthetic); false: an error
 seeds: [0, 1, 2]               # seeds of Table 3.4 (mean and std over them, as the thesis reports)
 non_headline_seeds: [0]        # the Table 3.4 rows Table 3.11 does not repeat: 1 seed (CPU budget); null: `seeds`
@@ -32,6 +33,9 @@ recalibrate_bn: true           # recompute batch-norm statistics on the training
 early_stopping_patience: 30    # epochs without improvement, with epochs null only (the thesis's 30)
 utd_per_class: null            # null: the full UTD-MHAD cross-subject protocol
 ais: true                      # the thesis's augmentation of signal images
+rows: null                     # the Table 3.4 rows to train; null: all 12 (the default's parts split them)
+fused_scaling: per_modality    # fused rows: each modality to [0, 1] before fusion (the ablation's choice); thesis: whole_image
+fused_ablation_seeds: [0]      # the fused-scaling ablation after the recipe search, on held-out training subjects
 tables: []                     # further tables (3.3, 3.5-3.10): none here, their stand-ins stay at chance
 other_per_class: 2             # those tables capped per class and split
 other_seeds: [0]               # their seeds
@@ -45,15 +49,16 @@ strategy: auto                 # Lightning's strategy; "ddp_notebook" for severa
 num_nodes: 1                   # machines in a multi-node run
 weights_path: imagenet         # "imagenet": the Lite wheel's ImageNet weights (nothing downloaded); null: random init
 cache_dir: null                # null: the representation cache goes under the results folder
+threads: null                  # torch CPU threads; null: torch's default (2 here)
 # Candidate recipes, each trained on 3 of the 4 training subjects and scored on the 4th (dense
 # skeleton); the best trains Table 3.4 and BasicMotions. Fields: name, image_size, epochs, and any
-# TrainConfig field. A first probe (Lite2, 64 px, 20 epochs) reached 95.7 % training accuracy at
-# epoch 11 while B2 from random init at 32 px and 8 epochs stayed at 29 % test accuracy.
+# TrainConfig field. The previous search (20 epochs only) chose Lite0 over Lite2 (81.5 vs 75.9 %),
+# but a one-cycle run's accuracy still rises steeply at its 20th epoch (a 40-epoch Lite2 run measured
+# 80 % at epoch 20 and 92 % at 32 on the test split, issue 9), so the longer runs are candidates too.
 recipes:                       # the candidates below; []: the fixed recipe above
-  - {name: "Lite2 ImageNet, 64 px", image_size: 64, epochs: 20, arch: efficientnet_lite2, weights_path: imagenet}
-  - {name: "Lite0 ImageNet, 64 px", image_size: 64, epochs: 20, arch: efficientnet_lite0, weights_path: imagenet}
-  - {name: "Lite2 ImageNet, 32 px", image_size: 32, epochs: 20, arch: efficientnet_lite2, weights_path: imagenet}
-  - {name: "B2 random init, 64 px", image_size: 64, epochs: 20, arch: efficientnet_b2, weights_path: null}
+  - {name: "Lite0 ImageNet, 64 px, 20 epochs", image_size: 64, epochs: 20, arch: efficientnet_lite0, weights_path: imagenet}
+  - {name: "Lite0 ImageNet, 64 px, 40 epochs", image_size: 64, epochs: 40, arch: efficientnet_lite0, weights_path: imagenet}
+  - {name: "Lite2 ImageNet, 64 px, 40 epochs", image_size: 64, epochs: 40, arch: efficientnet_lite2, weights_path: imagenet}
 basic_motions: true            # the BasicMotions table (not in the thesis)
 basic_motions_seeds: [0, 1, 2] # its seeds
 basic_motions_baselines: ["1NN-ED", "1NN-DTW", "ROCKET"]  # computed here with aeon on the same split

@@ -91,6 +91,7 @@ class Representations(NotebookParams):
 class CnnActionRecognition(NotebookParams):
     """02_cnn_action_recognition: Chapter 3, signal images classified by EfficientNet."""
 
+    part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
     allow_synthetic: bool  # an absent dataset runs its synthetic stand-in (marked) instead of failing
     seeds: list[int]
     non_headline_seeds: list[int] | None
@@ -109,6 +110,9 @@ class CnnActionRecognition(NotebookParams):
     early_stopping_patience: int
     utd_per_class: int | None
     ais: bool
+    rows: list[str] | None  # the Table 3.4 rows to train (None: all 12)
+    fused_scaling: Literal["whole_image", "per_modality"]  # representations.scaling.FUSED_SCALINGS
+    fused_ablation_seeds: list[int]  # the fused-scaling ablation after the search ([]: none)
     tables: list[str]
     other_per_class: int | None
     other_seeds: list[int]
@@ -122,6 +126,7 @@ class CnnActionRecognition(NotebookParams):
     num_nodes: int
     weights_path: str | None
     cache_dir: str | None
+    threads: int | None  # torch CPU threads (None: torch's default)
     recipes: list[dict[str, Any]]
     basic_motions: bool
     basic_motions_seeds: list[int]

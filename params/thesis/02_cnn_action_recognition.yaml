@@ -29,4 +29,6 @@ accelerator: gpu
 devices: 1
 weights_path: null
 recipes: []
+fused_scaling: whole_image     # §3.3.2 as printed: the fused image scaled as a whole
+fused_ablation_seeds: []
 basic_motions: false           # not a thesis table (the default profile's extra)

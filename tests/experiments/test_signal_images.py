@@ -106,3 +106,27 @@ def test_recipe_from_params_overrides_the_base_config():
     cfg = r.config(base)
     assert (cfg.max_epochs, cfg.arch, cfg.weights_path, cfg.schedule, r.image_size) == (
         20, "efficientnet_lite0", "imagenet", "onecycle", 48)
+
+
+def test_fused_rows_scale_each_modality_where_asked_and_cache_under_another_key(real_dataset):
+    real_dataset("utd_mhad")
+    utd = si.prepare(registry.open_dataset("utd_mhad"), "cross_subject", per_class=1)
+    spec = si.SignalImageRow("3.4", "x", "dense", "fused")
+    (whole,), _ = si.row_samples(utd.records[:1], spec)
+    (per,), _ = si.row_samples(utd.records[:1], spec, "per_modality")
+    skel = per.data[:, :60]
+    assert (skel.min(), skel.max()) == (0.0, pytest.approx(1.0)) and np.ptp(whole.data[:, :60]) < 0.05 * np.ptp(whole.data)
+    assert si._cache_id(utd, spec, "per_modality") != si._cache_id(utd, spec)  # else the cache serves the other images
+    skl = si.SignalImageRow("3.4", "x", "dense", "skeleton")
+    assert si._cache_id(utd, skl, "per_modality") == si._cache_id(utd, skl)  # only fused rows change
+    (same,), _ = si.row_samples(utd.records[:1], skl, "per_modality")
+    np.testing.assert_array_equal(same.data, utd.records[0]["skeleton"].data)
+
+
+def test_select_rows_keeps_the_table_order_and_refuses_an_unknown_row():
+    assert si.select_rows("3.4", None) == list(si.TABLE_ROWS["3.4"])
+    picked = si.select_rows("3.4", ["Ours (Dense, Fused)", "Ours (Sparse, Fused)"])
+    assert [s.row for s in picked] == ["Ours (Sparse, Fused)", "Ours (Dense, Fused)"]
+    assert si.select_rows("3.4", []) == []
+    with pytest.raises(ValueError, match="no row"):
+        si.select_rows("3.4", ["Ours (Dense, Fusd)"])

@@ -10,8 +10,8 @@ or between the IMU axes, stay as they are, so it is not the per-row normalisatio
 rejected). Both are scored on training subjects held out of the training split, never on the
 test subjects, so the ablation can decide a default without touching Table 3.4's test split.
 
-Kept apart from ``representations/fusion.py`` and ``signal_images.py`` on purpose: it scales the
-samples before they reach the unchanged fusion and renderer.
+The scaling itself is :mod:`thesis_lib.representations.scaling`; notebook 02 applies the one this
+ablation chooses to Table 3.4's fused rows through ``fused_scaling`` (``signal_images.row_samples``).
 
 Measured on real UTD-MHAD (``python -m thesis_lib ablate fused-scaling``: notebook 02's chosen
 recipe, ImageNet Lite0, 64 px, 20 epochs, AdamW 1e-3 one-cycle, batch 32; 3 seeds; validation =
@@ -32,18 +32,11 @@ import numpy as np
 
 from ..data.record import Record
 from ..data.sample import Sample
+from ..representations.scaling import FUSED_SCALINGS, scale_parts, unit_range
 from .base import percent
 
-SCALINGS = ("whole_image", "per_modality")  # the thesis's, and the ablation's
+SCALINGS = FUSED_SCALINGS  # the thesis's, and the ablation's
 MODALITIES = ("skeleton", "inertial")  # S_fused = (S_skeleton | S_inertial), as Table 3.4's fused rows
-
-
-def unit_range(sample: Sample) -> Sample:
-    """``sample`` min-max scaled to [0, 1] over all of its values (a constant one becomes 0)."""
-    data = np.asarray(sample.data, dtype=np.float32)
-    lo, hi = float(np.nanmin(data)), float(np.nanmax(data))
-    scaled = (data - lo) / (hi - lo) if hi > lo else np.zeros_like(data)
-    return sample.with_data(scaled.astype(np.float32))
 
 
 def fused_samples(records: Sequence[Record], scaling: str) -> list[Sample]:
@@ -51,10 +44,7 @@ def fused_samples(records: Sequence[Record], scaling: str) -> list[Sample]:
     frames), with each modality brought to [0, 1] first where ``scaling`` is ``per_modality``."""
     from ..representations.fusion import fuse_samples
 
-    if scaling not in SCALINGS:
-        raise ValueError(f"scaling must be one of {SCALINGS}, not {scaling!r}")
-    prep = unit_range if scaling == "per_modality" else (lambda s: s)
-    return [fuse_samples([prep(r[m]) for m in MODALITIES], length="first") for r in records]
+    return [fuse_samples(scale_parts([r[m] for m in MODALITIES], scaling), length="first") for r in records]
 
 
 def colour_span(samples: Sequence[Sample]) -> dict[str, float]:

@@ -128,6 +128,18 @@ def confusion_figures(part: str, results: dict[str, "RowResult"], prepared: "Pre
     return out
 
 
+def select_rows(table: str, rows: Sequence[str] | None) -> list[SignalImageRow]:
+    """The rows of ``table`` named in ``rows`` (all for ``None``), in the table's order; an unknown
+    name is an error that lists the table's rows (a typo would otherwise drop a row silently)."""
+    specs = list(TABLE_ROWS[table])
+    if rows is None:
+        return specs
+    unknown = [r for r in rows if r not in {s.row for s in specs}]
+    if unknown:
+        raise ValueError(f"Table {table} has no row(s) {unknown}; its rows are {[s.row for s in specs]}")
+    return [s for s in specs if s.row in set(rows)]
+
+
 def parts_of(table: str) -> list[str]:
     """The parts of a table: "3.3" has a cross-subject and a cross-setup part, the others one."""
     return [k for k in TABLE_PARTS if k.split("/")[0] == table]
@@ -185,29 +197,36 @@ def prepare(dataset, protocol: str, *, per_class: int | None = None) -> Prepared
                     tuple(dataset.class_names), dataset.source, split.name, note)
 
 
-def row_samples(records: Sequence[Record], spec: SignalImageRow) -> tuple[list[Sample], bool]:
+def row_samples(records: Sequence[Record], spec: SignalImageRow,
+                fused_scaling: str = "whole_image") -> tuple[list[Sample], bool]:
     """The samples one row draws from records, and whether signal reduction was already applied.
 
     ``fused`` is S_fused = (S_skeleton | S_inertial): fusion resamples the 50 Hz IMU to the
     skeleton's frame count (§3.3.2). For the sparse image the signal reduction is applied to each
     part before fusion (§3.3.1: "we suggest applying signal reduction before fusion"), so the
     sparse renderer must then not reduce again (see ``image_params``). ``persons=1`` keeps the
-    first person only (UAV-Human's "1 person" rows).
+    first person only (UAV-Human's "1 person" rows). ``fused_scaling`` is the value scaling of
+    the fused parts (:mod:`thesis_lib.representations.scaling`): the thesis's ``whole_image``, or
+    ``per_modality`` (each modality to [0, 1] before fusion; both renderers then scale the whole
+    image as before).
     """
     from ..representations.fusion import fuse_samples
+    from ..representations.scaling import scale_parts
 
     if spec.modality == "fused":
         prereduced = spec.representation == "sparse"
-        return [fuse_samples([r["skeleton"], r["inertial"]], length="first", reduce=prereduced) for r in records], \
-            prereduced
+        return [fuse_samples(scale_parts([r["skeleton"], r["inertial"]], fused_scaling), length="first",
+                             reduce=prereduced) for r in records], prereduced
     samples = [r[spec.modality] for r in records]
     if spec.persons == 1:
         samples = [s.with_data(s.data[:1]) if s.axes[0] == "person" else s for s in samples]
     return samples, False
 
 
-def _cache_id(prepared: Prepared, spec: SignalImageRow) -> str:
+def _cache_id(prepared: Prepared, spec: SignalImageRow, fused_scaling: str = "whole_image") -> str:
     tag = spec.modality + ("/person1" if spec.persons == 1 else "")
+    if spec.modality == "fused" and fused_scaling != "whole_image":  # other samples, so another key
+        tag += f"/{fused_scaling}"
     return f"{prepared.dataset}/{prepared.source}/{tag}/n={len(prepared.records)}"
 
 
@@ -308,9 +327,11 @@ def train_config(*, epochs: int | None, selection: str, optimizer: str = "sgd", 
 def run_table(prepared: Prepared, specs: Sequence[SignalImageRow], config: TrainConfig, *, seeds: Sequence[int],
               image_size: dict | int, log_dir: str | Path, cache_root: str | Path | None = None,
               val_fraction: float = 0.25, ais: bool = True, desc: str | None = None,
-              row_seeds: dict[str, Sequence[int]] | None = None) -> dict[str, RowResult]:
+              row_seeds: dict[str, Sequence[int]] | None = None,
+              fused_scaling: str = "whole_image") -> dict[str, RowResult]:
     """Every row of one table part: images (cached), then ``run_row`` over the seeds
-    (``row_seeds[row]`` where given, e.g. fewer seeds for the rows outside a CPU budget's headline).
+    (``row_seeds[row]`` where given, e.g. fewer seeds for the rows outside a CPU budget's headline);
+    fused rows scale their parts by ``fused_scaling`` (see :func:`row_samples`).
 
     With ``config.selection == "val"`` a validation split is carved from the training part per
     seed: whole subjects where the records have subject ids (``fraction`` of the training
@@ -325,9 +346,9 @@ def run_table(prepared: Prepared, specs: Sequence[SignalImageRow], config: Train
     todo = [spec for spec in specs if ais or not spec.ais]
     for spec in steps(todo, desc or f"Table {todo[0].table if todo else ''}", label=lambda sp: sp.row):
         size = image_size[spec.representation] if isinstance(image_size, dict) else int(image_size)
-        samples, prereduced = row_samples(prepared.records, spec)
-        images = build_images(samples, spec.representation, size, _cache_id(prepared, spec), cache_root=cache_root,
-                              prereduced=prereduced)
+        samples, prereduced = row_samples(prepared.records, spec, fused_scaling)
+        images = build_images(samples, spec.representation, size, _cache_id(prepared, spec, fused_scaling),
+                              cache_root=cache_root, prereduced=prereduced)
         carve = None
         if config.selection == "val":
             groups = prepared.groups
@@ -495,6 +516,6 @@ def confusion_figure(confusion: np.ndarray, class_names: Sequence[str], title: s
 
 
 __all__ = ["REPRESENTATIONS", "SignalImageRow", "UTD_MHAD_ROWS", "TABLE_ROWS", "TABLE_COLUMNS", "TABLE_PARTS",
-           "SUMMARY_3_11", "CONFUSION_FIGURES", "confusion_figures", "parts_of", "cap_per_class", "Prepared", "prepare", "row_samples", "image_params", "ais_for",
+           "SUMMARY_3_11", "CONFUSION_FIGURES", "confusion_figures", "select_rows", "parts_of", "cap_per_class", "Prepared", "prepare", "row_samples", "image_params", "ais_for",
            "build_images", "RowResult", "run_row", "train_config", "run_table", "cells", "part_columns", "summary_3_11",
            "vs_thesis", "headline_rows", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER", "search_rows", "detail_rows", "DETAIL_HEADER", "confusion_figure"]
