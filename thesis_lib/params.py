@@ -167,7 +167,7 @@ class Simitate(NotebookParams):
 
 @dataclass(frozen=True)
 class OneShotDml(NotebookParams):
-    """04_one_shot_dml (staged): Chapter 5, one-shot recognition by deep metric learning."""
+    """04_one_shot_dml: Chapter 5, one-shot recognition by deep metric learning."""
 
     part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
 

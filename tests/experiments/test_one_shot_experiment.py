@@ -234,34 +234,6 @@ def test_umap_figure_marks_references():
     assert labels[:3] == ["a", "b", "c"] and "reference" in labels[-1]
 
 
-def test_parameters_cell_matches_the_schema():
-    # tests/test_params.py covers notebooks/ only; the staged notebook is checked here
-    import ast
-
-    import nbformat
-
-    from thesis_lib import params as PR
-    from thesis_lib.config import REPO_ROOT
-
-    book = nbformat.read(str(REPO_ROOT / "notebooks" / "staged" / "04_one_shot_dml.ipynb"), as_version=4)
-    (cell,) = [c for c in book.cells if "parameters" in c.metadata.get("tags", [])]
-    assert all(not c.get("outputs") for c in book.cells if c.cell_type == "code")
-    keys = {t.id: ast.literal_eval(n.value) for n in ast.parse(cell.source).body if isinstance(n, ast.Assign)
-            for t in n.targets}
-    fields = PR.fields("04_one_shot_dml")
-    assert set(keys) == set(fields)
-    for k, v in keys.items():
-        PR._check("cell", k, v, fields[k])
-    import yaml
-
-    base = yaml.safe_load(PR.base_path("04_one_shot_dml").read_text())
-    for profile in ("smoke", "default", "thesis"):
-        assert PR.load_params("04_one_shot_dml", profile)["profile"] == profile
-        override = yaml.safe_load(PR.override_path("04_one_shot_dml", profile).read_text())
-        assert not [k for k, v in override.items() if k not in ("profile", PR.PARTS) and base[k] == v], profile
-    assert override["require_real"] is True and base["require_real"] is False
-
-
 def test_default_parts_train_with_the_recipe_the_committed_search_chose():
     # The default runs the search in its own part and writes its choice into the parameters, so
     # the other parts need not repeat it: this fails when the search's record and the parameters part.
