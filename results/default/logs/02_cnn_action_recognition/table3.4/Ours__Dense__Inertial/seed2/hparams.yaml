@@ -2,7 +2,7 @@ arch: efficientnet_lite0
 dropout: null
 lr: 0.001
 lr_gamma: 0.1
-lr_step_epochs: 4
+lr_step_epochs: 8
 momentum: 0.9
 num_classes: 27
 optimizer: adamw
