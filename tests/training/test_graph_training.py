@@ -1,6 +1,7 @@
 """Fusion-GCN training: config defaults, the DataModule, learning on a small synthetic set, throughput."""
 
 import json
+from pathlib import Path
 
 import lightning as L
 import numpy as np
@@ -78,6 +79,7 @@ def test_validation_selection_writes_csv_logs_and_result(tmp_path, one_thread):
     assert (tmp_path / "run" / "metrics.csv").exists()
     saved = json.loads((tmp_path / "run" / "result.json").read_text())
     assert saved["config"]["selection"] == "val" and "accuracy" in saved["metrics"]
+    assert not Path(saved["log_dir"]).is_absolute()  # results move between machines (outputs.portable_path)
     with pytest.raises(ValueError, match="validation"):
         fit_and_test(GraphDataModule(x, y, np.arange(16), [], np.arange(16, 24)), model, config)
 

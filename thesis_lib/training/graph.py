@@ -18,10 +18,8 @@ Pieces: :class:`GraphDataset` / :class:`GraphDataModule` over an ``N x C x T x V
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
-import logging
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,7 +32,8 @@ from torch import nn
 from torch.utils.data import DataLoader, Dataset
 
 from ..metrics.classification import classification_metrics, confusion_matrix
-from .classification import RunResult, SignalImageClassifier, _EpochRecorder, resolve_accelerator
+from ..outputs import portable_path
+from .classification import RunResult, SignalImageClassifier, _EpochRecorder, quiet_lightning, resolve_accelerator
 
 PRECISIONS = ("32-true", "bf16-mixed")
 
@@ -154,21 +153,6 @@ class GraphClassifier(SignalImageClassifier):
         return {"optimizer": opt, "lr_scheduler": {"scheduler": sched, "interval": "epoch"}}
 
 
-@contextlib.contextmanager
-def _quiet_lightning():
-    """Lightning's rank-zero info lines (accelerator found, tips) off for the duration."""
-    names = ("lightning.pytorch.utilities.rank_zero", "lightning.fabric.utilities.rank_zero", "lightning.pytorch")
-    loggers = [logging.getLogger(n) for n in names]
-    levels = [lg.level for lg in loggers]
-    for lg in loggers:
-        lg.setLevel(max(lg.getEffectiveLevel(), logging.WARNING))
-    try:
-        yield
-    finally:
-        for lg, level in zip(loggers, levels):
-            lg.setLevel(level)
-
-
 def fit_and_test(datamodule: GraphDataModule, model: nn.Module | Callable[[], nn.Module], config: GraphTrainConfig, *,
                  log_dir: str | Path | None = None, run_name: str = "gcn", num_classes: int | None = None,
                  callbacks: Sequence[L.Callback] = ()) -> RunResult:
@@ -213,17 +197,16 @@ def fit_and_test(datamodule: GraphDataModule, model: nn.Module | Callable[[], nn
                                filename="best-{epoch}", save_weights_only=True)
         cbs.append(ckpt)
     accelerator = resolve_accelerator(config.accelerator)
-    with _quiet_lightning():
-        trainer = L.Trainer(accelerator=accelerator, devices=config.devices, strategy=config.strategy,
-                            precision=config.precision, max_epochs=config.max_epochs,
-                            gradient_clip_val=config.gradient_clip_val, logger=logger, callbacks=cbs,
-                            limit_val_batches=1.0 if use_val else 0, num_sanity_val_steps=0,
-                            deterministic=config.deterministic, enable_progress_bar=False,
-                            enable_model_summary=False, enable_checkpointing=use_val, log_every_n_steps=1)
+    quiet_lightning()  # Lightning's banners and known-harmless warnings out of the executed notebooks
+    trainer = L.Trainer(accelerator=accelerator, devices=config.devices, strategy=config.strategy,
+                        precision=config.precision, max_epochs=config.max_epochs,
+                        gradient_clip_val=config.gradient_clip_val, logger=logger, callbacks=cbs,
+                        limit_val_batches=1.0 if use_val else 0, num_sanity_val_steps=0,
+                        deterministic=config.deterministic, enable_progress_bar=False,
+                        enable_model_summary=False, enable_checkpointing=use_val, log_every_n_steps=1)
     try:
         t0 = time.perf_counter()
-        with _quiet_lightning():
-            trainer.fit(module, datamodule=datamodule)
+        trainer.fit(module, datamodule=datamodule)
         fit_seconds = time.perf_counter() - t0
         epochs = trainer.current_epoch
         if use_val and ckpt.best_model_path:
@@ -234,8 +217,7 @@ def fit_and_test(datamodule: GraphDataModule, model: nn.Module | Callable[[], nn
         else:
             selected = epochs - 1
             selection = f"final epoch ({epochs})"
-        with _quiet_lightning():
-            trainer.test(module, datamodule=datamodule, verbose=False)  # the one evaluation of the test split
+        trainer.test(module, datamodule=datamodule, verbose=False)  # the one evaluation of the test split
     finally:
         if tmp is not None:
             tmp.cleanup()
@@ -248,7 +230,8 @@ def fit_and_test(datamodule: GraphDataModule, model: nn.Module | Callable[[], nn
                        history=recorder.history)
     if run_dir is not None and trainer.is_global_zero:
         run_dir.mkdir(parents=True, exist_ok=True)
-        (run_dir / "result.json").write_text(json.dumps({**result.summary(), "config": dataclasses.asdict(config)},
+        (run_dir / "result.json").write_text(json.dumps({**result.summary(), "log_dir": portable_path(result.log_dir),
+                                                         "config": dataclasses.asdict(config)},
                                                         indent=1, default=str))
     return result
 
