@@ -1,14 +1,15 @@
-"""Shared fixtures: the real data root (../shared/data or THESIS_DATA_ROOT).
+"""Shared fixtures: the real data root (../shared/data or THESIS_DATA_ROOT), and the committed tables.
 
 Tests that need real files use ``real_dataset("utd_mhad")``. Where the folder is absent they
 skip with the reason, except under CI (``CI=true``), where a missing dataset is a failure.
 """
 
+import csv
 import os
 
 import pytest
 
-from thesis_lib.config import dataset_dir
+from thesis_lib.config import REPO_ROOT, dataset_dir
 
 
 @pytest.fixture(scope="session")
@@ -35,3 +36,14 @@ def one_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(before)
+
+
+@pytest.fixture(scope="session")
+def committed_table():
+    """``committed_table(name)``: the rows (dicts) of ``results/default/tables/<name>.csv`` as committed,
+    for tests that check the parameters against a committed record (e.g. a recipe search's choice)."""
+    def read(name: str) -> list[dict]:
+        with (REPO_ROOT / "results" / "default" / "tables" / f"{name}.csv").open(newline="") as f:
+            return list(csv.DictReader(f))
+
+    return read

@@ -234,18 +234,13 @@ def test_umap_figure_marks_references():
     assert labels[:3] == ["a", "b", "c"] and "reference" in labels[-1]
 
 
-def test_default_parts_train_with_the_recipe_the_committed_search_chose():
+def test_default_parts_train_with_the_recipe_the_committed_search_chose(committed_table):
     # The default runs the search in its own part and writes its choice into the parameters, so
     # the other parts need not repeat it: this fails when the search's record and the parameters part.
-    import csv
-
     from thesis_lib import params as PR
-    from thesis_lib.config import REPO_ROOT
 
     parts = PR.load_parts("04_one_shot_dml", "default")
-    record = REPO_ROOT / "results" / "default" / "tables" / "5_recipe_search.csv"
-    with record.open(newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = committed_table("5_recipe_search")
     # best_recipe's rule: highest mean, a tie to the faster
     best = min(rows, key=lambda r: (-float(r["validation accuracy"]), float(r["seconds"])))
     searched = {r["name"]: dml.Recipe.from_params(r) for r in parts["search"]["recipes"]}

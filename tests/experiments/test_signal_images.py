@@ -132,25 +132,18 @@ def test_select_rows_keeps_the_table_order_and_refuses_an_unknown_row():
         si.select_rows("3.4", ["Ours (Dense, Fusd)"])
 
 
-def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose():
+def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
     # The default runs the recipe search and the fused-scaling ablation in part `search` and writes
     # their choice into the training parts' parameters: this fails when the record and those part.
-    import csv
-
     from thesis_lib import params as PR
-    from thesis_lib.config import REPO_ROOT
-
-    def record(name):
-        with (REPO_ROOT / "results" / "default" / "tables" / f"{name}.csv").open(newline="") as f:
-            return list(csv.DictReader(f))
 
     parts = PR.load_parts("02_cnn_action_recognition", "default")
-    search = record("3.4_recipe_search")
+    search = committed_table("3.4_recipe_search")
     best = max(search, key=lambda r: float(r["validation accuracy"]))  # the notebook's rule: the first best
     candidates = {r["name"]: si.Recipe.from_params(r) for r in parts["search"]["recipes"]}
     assert set(candidates) == {r["recipe"] for r in search}
     recipe = candidates[best["recipe"]]
-    scaling = max(record("3.4_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
+    scaling = max(committed_table("3.4_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
     training = [name for name in parts if name != "search"]
     for name in training:
         p = parts[name]
