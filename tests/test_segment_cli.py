@@ -77,3 +77,22 @@ def test_a_bad_checkpoint_or_skeleton_exits_2(tmp_path, checkpoint, capsys):
     broken.write_text("1 2 3\n")
     assert main(["segment", str(broken), "--checkpoint", str(checkpoint)]) == 2
     assert "error" in capsys.readouterr().err
+
+
+def test_an_fp16_checkpoint_is_half_the_size_and_loads_back_to_fp32(tmp_path):
+    from thesis_lib.training.detection import load_checkpoint
+
+    torch.manual_seed(0)
+    model = DETR(TINY)
+    rep = dict(normalization="nRM", features="pva", encoding="RGB", k=3, order="tssi", second="none")
+    full, half = tmp_path / "full.pt", tmp_path / "half.pt"
+    for path, h in ((full, False), (half, True)):
+        save_checkpoint(path, model, representation=rep, height=32, frames_per_px=2.0, window=64, nms_iou=0.5, half=h)
+    assert half.stat().st_size < 0.6 * full.stat().st_size
+    loaded, _ = load_checkpoint(half)
+    for (k, a), b in zip(model.state_dict().items(), loaded.state_dict().values()):
+        assert b.dtype == a.dtype, k  # fp32 again in the rebuilt model
+        if a.is_floating_point():
+            torch.testing.assert_close(b, a, atol=2e-3, rtol=2e-3)  # fp16 rounding only
+        else:
+            assert torch.equal(a, b), k

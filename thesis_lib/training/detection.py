@@ -313,10 +313,12 @@ def predict_framewise(model, video: VideoImage, *, smooth: int = 9, min_len: int
 # --------------------------------------------------------------------------- checkpoints
 
 def save_checkpoint(path, model: DETR, *, representation: dict, height: int, frames_per_px: float,
-                    window: int | None, nms_iou: float, extra: dict | None = None) -> None:
+                    window: int | None, nms_iou: float, extra: dict | None = None, half: bool = False) -> None:
     """Weights and everything :mod:`thesis_lib.segment` needs to rebuild the input (plain types only,
-    so ``torch.load(weights_only=True)`` reads it)."""
-    torch.save({"state_dict": model.state_dict(), "config": model.config.to_dict(), "representation": dict(representation),
+    so ``torch.load(weights_only=True)`` reads it). ``half`` stores floating weights in fp16 (half the
+    size, for a committed checkpoint); :func:`load_checkpoint` casts them back to the model's fp32."""
+    state = {k: v.half() if half and v.is_floating_point() else v for k, v in model.state_dict().items()}
+    torch.save({"state_dict": state, "config": model.config.to_dict(), "representation": dict(representation),
                 "height": int(height), "frames_per_px": float(frames_per_px), "window": window,
                 "nms_iou": float(nms_iou), "extra": dict(extra or {})}, path)
 
