@@ -41,6 +41,12 @@ recipes:                       # candidates (one_shot.Recipe: name, trunk, weigh
   - {name: "Lite0 ImageNet, 64 px, 20 ep", trunk: efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 20}
 search_val_classes: 8          # auxiliary actions held out per draw (15 train)
 search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
+# The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
+# [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's
+# scaling over the whole image, which leaves the skeleton ~1 % of the colour range next to the IMU's
+# g and deg/s. Chosen on the search's validation classes (table 5_fused_scaling of the search part;
+# a test checks the choice against it).
+fused_scaling: per_modality    # thesis: whole_image
 # The fixed recipe (where `recipes` is empty): the default's is the search's choice, "ResNet-18
 # random, 32 px, 20 ep" (results/default/tables/5_recipe_search.md).
 trunk: resnet18                # "efficientnet_lite0/1/2" with weights_path "imagenet"

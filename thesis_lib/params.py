@@ -181,6 +181,7 @@ class OneShotDml(NotebookParams):
     recipes: list[dict[str, Any]]  # candidate CPU recipes (one_shot.Recipe fields); []: the fixed recipe
     search_val_classes: int  # auxiliary classes held out per search draw
     search_draws: list[int]  # held-out class draws of the search
+    fused_scaling: Literal["whole_image", "per_modality"]  # the fused column's images (representations.scaling)
     trunk: str  # "resnet18" or "efficientnet_lite0/1/2"
     weights_path: str | None  # "imagenet" (Lite wheels), a local state dict, or None (random init)
     image_size: int

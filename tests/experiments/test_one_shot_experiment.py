@@ -116,6 +116,33 @@ def test_fixed_rule_and_class_draws_differ(tmp_path):
     assert row[:2] == ["3 train / 24 val", "Skl."] and row[9] == 2
 
 
+def test_fused_scaling_changes_only_the_fused_images(tmp_path):
+    from thesis_lib.representations.scaling import FUSED_SCALINGS
+
+    ds = _synthetic_utd(tmp_path, per_class=1)
+    bank, idx = dml.ImageBank(ds), [0, 1, 2]
+    fused = {sc: bank.images("fused", "dense", 16, idx, sc) for sc in FUSED_SCALINGS}
+    assert any(not np.array_equal(fused["whole_image"][i], fused["per_modality"][i]) for i in idx)
+    # the bank keys fused images by their scaling (no stale hit) and renders the others once
+    assert np.array_equal(bank.images("fused", "dense", 16, idx)[0], fused["whole_image"][0])
+    skl = [bank.images("skeleton", "dense", 16, idx, sc)[0] for sc in FUSED_SCALINGS]
+    assert skl[0] is skl[1]
+    # per-modality: each part (IMU first, then the flattened skeleton) is in [0, 1] and spans most of it
+    # (the IMU is resampled to the skeleton's length, which may miss an extreme sample)
+    sample = dml.modality_sample(ds.records[0], "fused", "per_modality")
+    imu_dims = ds.records[0]["inertial"].data.shape[-1]
+    for part in (sample.data[:, :imu_dims], sample.data[:, imu_dims:]):
+        assert 0.0 <= np.nanmin(part) and np.nanmax(part) <= 1.0 and np.nanmax(part) - np.nanmin(part) > 0.5
+
+
+def test_fused_scaling_search_scores_every_scaling(tmp_path):
+    ds = _synthetic_utd(tmp_path, per_class=3)
+    res = dml.fused_scaling_search(ds, dml.RunSettings(TINY, image_size=16), val_classes=3, draws=(0,))
+    assert list(res) == ["whole_image", "per_modality"]
+    rows = dml.fused_scaling_rows(res)
+    assert [r[0] for r in rows] == list(res) and all(0 <= r[1] <= 100 and r[3] == 1 for r in rows)
+
+
 def test_validation_selection_uses_only_auxiliary_classes(tmp_path):
     ds = _synthetic_utd(tmp_path)
     spec = dml.TABLE_SPECS["5.3"][0]
@@ -234,7 +261,7 @@ def test_umap_figure_marks_references():
     assert labels[:3] == ["a", "b", "c"] and "reference" in labels[-1]
 
 
-def test_default_parts_train_with_the_recipe_the_committed_search_chose(committed_table):
+def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
     # The default runs the search in its own part and writes its choice into the parameters, so
     # the other parts need not repeat it: this fails when the search's record and the parameters part.
     from thesis_lib import params as PR
@@ -253,6 +280,9 @@ def test_default_parts_train_with_the_recipe_the_committed_search_chose(committe
                                                    else (p["trunk"], p["weights_path"])), name
         assert (p["image_size"], p["epochs"]) == (recipe.image_size, recipe.epochs), name
         assert all(p[k] == v for k, v in recipe.fields.items()), name
+    # the fused column follows the committed fused-scaling measurement (highest validation accuracy)
+    scaling = max(committed_table("5_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
+    assert all(parts[name]["fused_scaling"] == scaling for name in ("search", "utd", "ntu"))
     # the two training parts cover the profile's tables once; the search part trains none
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
     assert parts["search"]["tables"] == [] and sorted(parts["utd"]["tables"] + parts["ntu"]["tables"]) == sorted(whole)

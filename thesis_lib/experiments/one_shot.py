@@ -382,13 +382,16 @@ def render_params(kind: str, size: int) -> dict:
     raise ValueError(f"no one-shot image parameters for representation {kind!r}")
 
 
-def modality_sample(record, modality: str):
+def modality_sample(record, modality: str, fused_scaling: str = "whole_image"):
     """The sample of one record that a modality's image is drawn from; ``fused`` is
-    S_fused = (S_imu | S_skl) with both resampled to the shorter (the skeleton's) length (§5.5.3)."""
+    S_fused = (S_imu | S_skl) with both resampled to the shorter (the skeleton's) length (§5.5.3),
+    each part first scaled as ``fused_scaling`` asks (:mod:`thesis_lib.representations.scaling`;
+    the thesis's ``whole_image`` leaves the skeleton about 1 % of the colour range in UTD-MHAD)."""
     if modality == "fused":
         from ..representations.fusion import fuse_samples
+        from ..representations.scaling import scale_parts
 
-        return fuse_samples([record["inertial"], record["skeleton"]], length="min")
+        return fuse_samples(scale_parts([record["inertial"], record["skeleton"]], fused_scaling), length="min")
     return record[modality] if modality in record else record.primary
 
 
@@ -416,14 +419,17 @@ class ImageBank:
         self.dataset = dataset
         self._store: dict[tuple, dict[int, np.ndarray]] = {}
 
-    def images(self, modality: str, kind: str, size: int, indices) -> _Images:
+    def images(self, modality: str, kind: str, size: int, indices, fused_scaling: str = "whole_image") -> _Images:
         from ..representations import render
 
-        store = self._store.setdefault((modality, kind, int(size)), {})
+        # the scaling only changes fused images; keying the others by it would render them twice
+        scaling = fused_scaling if modality == "fused" else None
+        store = self._store.setdefault((modality, kind, int(size), scaling), {})
         params = render_params(kind, size)
         for i in np.unique(np.asarray(indices, dtype=np.int64)):
             if int(i) not in store:
-                store[int(i)] = render(kind, modality_sample(self.dataset.records[int(i)], modality), **params)
+                sample = modality_sample(self.dataset.records[int(i)], modality, fused_scaling)
+                store[int(i)] = render(kind, sample, **params)
         return _Images(store, len(self.dataset))
 
 
@@ -438,6 +444,7 @@ class RunSettings:
     val_classes: int = 0  # auxiliary classes held out for selection="val"
     epoch_factor: Mapping[str, float] = field(default_factory=lambda: dict(EPOCH_FACTOR))
     keep_embeddings: bool = True  # keep the first seed's evaluation embeddings (UMAP figures)
+    fused_scaling: str = "whole_image"  # how the fused image's parts are scaled (representations.scaling)
 
 
 def lite_trunk(arch: str = "efficientnet_lite0", weights_path: str | None = "imagenet") -> Callable:
@@ -592,9 +599,10 @@ def run(spec: OneShotSpec, dataset, settings: RunSettings, *, seeds: Sequence[in
             cfg = dataclasses.replace(cfg, selection="last")
         needed = np.concatenate([fit.auxiliary] + ([val.queries, val.references] if val is not None else []))
         # the training modality's images serve evaluation too, except in the inter-modal protocol
+        scaling = settings.fused_scaling
         images = bank.images(train_mod, spec.kind, size, needed if eval_mod != train_mod else
-                             np.concatenate([needed, evaluated]))
-        eval_images = bank.images(eval_mod, spec.kind, size, evaluated) if eval_mod != train_mod else None
+                             np.concatenate([needed, evaluated]), scaling)
+        eval_images = bank.images(eval_mod, spec.kind, size, evaluated, scaling) if eval_mod != train_mod else None
         r, e = fit_spec(spec, images, labels, fit, cfg, eval_images=eval_images, val_split=val,
                         keep_embeddings=settings.keep_embeddings and i == 0)
         runs.append(r)
@@ -727,12 +735,34 @@ def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Se
             _, val = protocols.carve_validation_classes(split, labels, dataset.meta["subject"],
                                                         dataset.meta["replication"], val_classes, int(d))
             images = bank.images(spec.modality, spec.kind, s.image_size,
-                                 np.concatenate([val.auxiliary, val.queries, val.references]))
+                                 np.concatenate([val.auxiliary, val.queries, val.references]), s.fused_scaling)
             cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last")
             run_, _ = fit_spec(spec, images, labels, val, cfg)  # val: auxiliary = the rest, evaluation = held out
             accs.append(run_.accuracy)
         out.append(SearchResult(recipe, accs, time.perf_counter() - t0, describe(s.config), 1.0 / val_classes))
     return out
+
+
+def fused_scaling_search(dataset, settings: RunSettings, *, val_classes: int, draws: Sequence[int] = (0,),
+                         bank: ImageBank | None = None) -> dict[str, SearchResult]:
+    """Each fused scaling (:data:`~thesis_lib.representations.scaling.FUSED_SCALINGS`) with ``settings``'
+    recipe, on the search's validation classes (``search_spec``'s auxiliary actions less ``val_classes``,
+    fused images): the measurement behind the profiles' ``fused_scaling``."""
+    from ..representations.scaling import FUSED_SCALINGS
+
+    spec = dataclasses.replace(search_spec(), modality="fused")
+    recipe = Recipe("chosen recipe", image_size=settings.image_size, epochs=settings.config.max_epochs)
+    return {sc: recipe_search(spec, dataset, dataclasses.replace(settings, fused_scaling=sc), [recipe],
+                              val_classes=val_classes, draws=draws, bank=bank)[0] for sc in FUSED_SCALINGS}
+
+
+FUSED_SCALING_HEADER = ("scaling", "validation accuracy", "std over draws", "draws", "chance", "seconds")
+
+
+def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
+    """:func:`fused_scaling_search` as a table (%): one row per scaling."""
+    return [[sc, round(percent(r.mean), 1), round(percent(r.std), 1), len(r.accuracies), round(percent(r.chance), 1),
+             round(r.seconds, 1)] for sc, r in results.items()]
 
 
 SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "std over draws", "draws", "chance",
@@ -893,5 +923,6 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "ntu_protocol_rows", "cap_per_class", "utd_references", "simitate_split", "record_names", "regenerable", "split_for", "render_params",
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
            "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
+           "fused_scaling_search", "FUSED_SCALING_HEADER", "fused_scaling_rows",
            "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
            "DRAW_HEADER", "draw_rows", "UMAP_FIGURES", "umap_figures", "auxiliary_curves", "auxiliary_figure", "thesis_curves"]
