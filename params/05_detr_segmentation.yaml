@@ -3,8 +3,10 @@
 # measured estimate): every row of Tables 6.1-6.5 on the PKU-MMD cross-view protocol over the
 # videos present (142 train / 70 test), one seed, final epoch. Deviations from the thesis, for the
 # CPU budget: no COCO-pretrained DETR-R50 (not obtainable here): ImageNet EfficientNet-Lite0 up to
-# stride 16 as backbone, a 3+3-layer transformer of width 128, 20 queries per window and query
-# denoising (DN-DETR, 3 groups; not in the thesis, measured to help); images
+# stride 16 as backbone, a 3+3-layer transformer of width 128; a two-stage DETR (not in the
+# thesis: the decoder's queries are the best encoder-token proposals, at most one per token, so
+# at most 16 per 256-column window), chosen over plain DETR with query denoising on a validation
+# split of the training videos (table 6_detr_variants); images
 # resized to 64 rows, 2 frames per column; training on random 256-column crops (512 frames),
 # inference on 50 %-overlapping windows merged by temporal NMS; few epochs; lr 2e-4 (backbone
 # 2e-5) with warm-up. params/<profile>/05_detr_segmentation.yaml holds only what a profile changes.
@@ -31,9 +33,16 @@ dim_feedforward: 512           # DETR: 2048
 dropout: 0.1                   # DETR's dropout
 num_queries: 20                # per 256-column window (~17 s, ~5 instances); the thesis: 50 per video
 aux_loss: true                 # losses on every decoder layer (DETR's auxiliary decoding losses)
-dn_groups: 3                   # query denoising (DN-DETR) groups in training (best DETR probe); 0: plain DETR
+dn_groups: 0                   # query denoising (DN-DETR) groups in training; 0: none (two-stage has none)
+two_stage: true                # queries from encoder-token proposals (models.detr); thesis: false (plain DETR)
+# The model probe (notebook section "Which DETR"): each variant (DetrConfig fields) trained
+# probe_epochs on the fit videos of the val_fraction split, scored on its held-out recordings.
+probe_variants:                # compared in the part tables-6-1-6-2 (params/default), once
+  - {name: "DETR, learned queries + query denoising (3 groups)", two_stage: false, dn_groups: 3}
+  - {name: "two-stage DETR (queries from encoder proposals)", two_stage: true, dn_groups: 0}
+probe_epochs: 12               # ~5 min per variant on one core
 epochs: 6                      # ablation rows; the thesis: 2000
-headline_epochs: 18            # 6.3 pva and 6.4 2×pa both (Table 6.6's rows)
+headline_epochs: 24            # 6.3 pva and 6.4 2×pa both (Table 6.6's rows)
 crops_per_video: 4             # random crops per training video and epoch
 window: 256                    # columns per crop and per inference window; null: whole videos
 batch_size: 8                  # crops per step

@@ -269,6 +269,9 @@ class DetrSegmentation(NotebookParams):
     num_queries: int
     aux_loss: bool
     dn_groups: int  # query denoising (DN-DETR) groups in training; 0: plain DETR
+    two_stage: bool  # queries from encoder-token proposals (models.detr); the thesis: plain DETR
+    probe_variants: list[dict[str, Any]]  # model variants compared on the validation split ([]: none)
+    probe_epochs: int  # epochs of each probe variant
     epochs: int
     headline_epochs: int | None  # epochs of the rows 6.3 pva and 6.4 2×pa both (None: epochs)
     crops_per_video: int

@@ -21,3 +21,7 @@ batch_size: 4
 warmup_steps: 0
 timeline_videos: 2
 threads: 1
+probe_variants:                # the model probe's code path, one epoch per variant
+  - {name: "plain", two_stage: false, dn_groups: 2}
+  - {name: "two-stage", two_stage: true, dn_groups: 0}
+probe_epochs: 1

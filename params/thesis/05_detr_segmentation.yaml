@@ -4,7 +4,7 @@
 # COCO-pretrained DETR-R50 the thesis fine-tuned is not obtainable here: the backbone is ImageNet
 # EfficientNet-Lite2 and the transformer starts from scratch. The thesis's cardinality term (0.07)
 # and DICE weight (1) carry no gradient in boxes-only DETR: not used. No query denoising (not in
-# the thesis). Real data required.
+# the thesis), no two-stage query selection (not in the thesis). Real data required.
 profile: thesis
 require_real: true
 height: 256
@@ -24,4 +24,5 @@ lr: 0.00003
 lr_backbone: 0.00001
 warmup_steps: 0
 device: cuda
-dn_groups: 0
+two_stage: false               # the thesis's DETR: learned queries
+probe_variants: []             # no model probe: the thesis's model

@@ -124,3 +124,16 @@ def test_notebook_parameters_cell_matches_its_schema():
         P._check(NOTEBOOK, k, v, fields[k])
     for profile in ("smoke", "default", "thesis"):
         assert P.load_params("05_detr_segmentation", profile)["require_real"] is (profile == "thesis")
+
+
+def test_default_model_is_the_committed_probe_winner(committed_table):
+    # The default's two_stage / dn_groups are the best validation variant of the model probe that the
+    # part tables-6-1-6-2 runs and commits: this fails when the record and the parameters part.
+    parts = P.load_parts("05_detr_segmentation", "default")
+    rows = committed_table("6_detr_variants")
+    variants = {v["name"]: v for v in parts["tables-6-1-6-2"]["probe_variants"]}
+    assert set(variants) == {r["variant"] for r in rows}
+    best = variants[max(rows, key=lambda r: float(r["mAP_video"]))["variant"]]
+    for name, p in parts.items():
+        assert (p["two_stage"], p["dn_groups"]) == (best.get("two_stage", False), best.get("dn_groups", 0)), name
+    assert parts["tables-6-3-6-5"]["probe_variants"] == []  # the probe runs once

@@ -150,3 +150,50 @@ def test_query_denoising_adds_a_masked_group_per_copy_and_is_off_at_inference():
     loss.backward()
     assert model.label_enc.weight.grad is not None
     assert "dn" not in model.eval()(torch.randn(1, 3, 16, 64), None, _targets()[:1])
+
+
+def test_two_stage_selects_one_query_per_unpadded_token_and_trains_its_proposals():
+    torch.manual_seed(0)
+    model = DETR(DetrConfig(num_classes=3, two_stage=True, **{**TINY, "num_queries": 3}))
+    images, mask = torch.randn(2, 3, 16, 128), torch.zeros(2, 128, dtype=torch.bool)
+    mask[1, 64:] = True  # image 1: only 4 of its 8 tokens are real
+    out = model.train()(images, mask, _targets())
+    assert out["logits"].shape == (2, 3, 4) and out["segments"].shape == (2, 3, 2)
+    assert out["enc"]["logits"].shape == (2, 8, 4) and len(out["aux"]) == 1
+    crit = SetCriterion(3)
+    loss = crit(out, _targets())["loss"]
+    without = crit({k: v for k, v in out.items() if k != "enc"}, _targets())["loss"]
+    assert loss > without  # the proposals' set loss is part of the objective
+    loss.backward()
+    assert model.enc_class.weight.grad.abs().sum() > 0 and model.query_pos_head.layers[0].weight.grad is not None
+    # the decoder refines the selected proposals: with no decoder correction a query is its proposal
+    with torch.no_grad():
+        for layer in model.segment_embed.layers:
+            layer.weight.zero_(), layer.bias.zero_()
+        out0 = model.eval()(images, mask)
+    enc = out0["enc"]["segments"]
+    for b in range(2):
+        hits = (out0["segments"][b][:, None, :] - enc[b][None]).abs().sum(-1).min(1).values
+        assert (hits < 1e-5).all()
+        if b == 1:  # no query comes from a padded token
+            own = (out0["segments"][b][:, None, :] - enc[b][None]).abs().sum(-1).argmin(1)
+            assert (own < 4).all()
+    with pytest.raises(ValueError, match="two_stage"):
+        DETR(DetrConfig(num_classes=3, two_stage=True, dn_groups=2, **TINY))
+
+
+def test_two_stage_detr_learns_to_find_segments_on_synthetic_videos():
+    from thesis_lib.metrics.segmentation import evaluate
+    from thesis_lib.training.detection import DetectionTrainConfig, fit_detr, ground_truth, predict_detr
+
+    torch.manual_seed(0)
+    train, test = synthetic_videos(16, 0), synthetic_videos(4, 1)
+    model = DETR(DetrConfig(num_classes=3, two_stage=True, **{**TINY, "backbone_width": 16, "d_model": 64,
+                                                              "num_queries": 8}))
+    cfg = DetectionTrainConfig(epochs=30, crops_per_video=1, window=192, batch_size=8, lr=1e-3, lr_backbone=1e-3,
+                               warmup_steps=10, seed=0)
+    fit = fit_detr(model, train, cfg)
+    assert fit.history[-1]["loss"] < 0.5 * fit.history[0]["loss"]
+    preds = {v.name: predict_detr(model, v, 192) for v in test}
+    res = evaluate(ground_truth(test), preds, 0.5)
+    assert res["mAP_video"] > 0.5, res

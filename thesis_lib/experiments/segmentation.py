@@ -227,6 +227,39 @@ def run_rows(specs: Sequence[SegmentationRow], train_videos: Sequence[Video], te
     return results
 
 
+# --------------------------------------------------------------------------- the model probe
+
+PROBE_HEADER = ("variant", "two-stage", "DN groups", "epochs", "fit videos", "validation videos", "mAP_video",
+                "mAP_action (classes present)", "F1", "seconds")
+
+
+def variant_probe(train_videos: Sequence[Video], samples: dict[str, Sample], settings: Settings,
+                  variants: Sequence[dict], *, val_fraction: float, seed: int, epochs: int,
+                  spec: SegmentationRow | None = None) -> list[list]:
+    """Each model variant (``name`` plus :class:`~thesis_lib.models.detr.DetrConfig` fields) trained
+    for ``epochs`` on the fit part of a validation split carved from the *training* videos by
+    recording, and scored once on the held-out recordings: how the profile's model was chosen
+    (never on the test view). ``spec``: the representation (default: Table 6.3's pva)."""
+    from ..data.pku_mmd_videos import validation_split
+    from ..progress import steps
+
+    spec = spec or next(r for r in TABLE_ROWS["6.3"] if r.row == "pva")
+    fit_v, val_v = validation_split(train_videos, val_fraction, seed)
+    kw = dict(height=settings.height, frames_per_px=settings.frames_per_px)
+    fit, val = (render_videos(v, samples, spec.representation(), **kw) for v in (fit_v, val_v))
+    rows = []
+    for variant in steps(list(variants), "DETR variants (validation)", label=lambda v: v["name"]):
+        fields = {k: v for k, v in variant.items() if k != "name"}
+        model = {**settings.model, **fields}
+        st = replace(settings, model=model, train=replace(settings.train, epochs=int(epochs)))
+        m = run_detr(fit, val, st, label=variant["name"])
+        rows.append([variant["name"], bool(model.get("two_stage", False)), int(model.get("dn_groups", 0)), int(epochs),
+                     len(fit), len(val), round(percent(m.value("mAP_video")), 1),
+                     round(percent(m.value("mAP_action_present")), 1), round(percent(m.value("F1")), 1),
+                     round(m.seconds)])
+    return rows
+
+
 # --------------------------------------------------------------------------- cells and tables
 
 def cells(specs: Sequence[SegmentationRow], results: dict[tuple, RunResult], protocol_title: str,
@@ -316,4 +349,4 @@ def timelines(videos: Sequence[VideoImage], predictions: dict[str, PKULabels], c
 
 __all__ = ["METRICS", "SegmentationRow", "TABLE_ROWS", "SUMMARY_6_6", "COLUMN_6_6", "HEADLINE", "FRAMEWISE_ROW",
            "rows_of", "unique_representations", "render_video", "render_videos", "Settings", "RunResult", "score",
-           "run_detr", "run_framewise", "run_rows", "cells", "RUN_HEADER", "run_rows_table", "vs_thesis", "timelines"]
+           "run_detr", "run_framewise", "run_rows", "PROBE_HEADER", "variant_probe", "cells", "RUN_HEADER", "run_rows_table", "vs_thesis", "timelines"]

@@ -8,6 +8,15 @@ segment (centre, width in [0, 1], sigmoid). Training: the Hungarian matcher
 by ``eos_coef``, L1 and GIoU on the matched segments, the same losses on every decoder layer's
 output where ``aux_loss``).
 
+The transformer is DETR's own (:mod:`.transformer`): positions added to the queries and keys of
+every attention layer. ``two_stage`` (not in the thesis; Zhu et al. 2021's two-stage
+Deformable DETR, as DINO's query selection) lets every encoder token propose a segment (class
+and a refinement of a segment centred on the token), trained with the same set loss, and the
+``num_queries`` best proposals (at most one per token) become the decoder's queries: their
+segments the reference the decoder refines, their token features its content. Plain DETR's
+learned queries start without content and, on this data and a CPU budget, collapse to one
+class (measured: the notebook's probe table).
+
 Adapted to the task: an action instance spans the image's full height (time runs left to
 right), so the backbone's feature map is averaged over its height and the transformer sees a
 1-D sequence of ``W / stride`` tokens. On a whole PKU-MMD video flattening the 2-D map gave
@@ -32,6 +41,7 @@ from torch import nn
 
 from .box_ops_1d import cw_to_se, giou_loss
 from .matcher import HungarianMatcher
+from .transformer import Transformer
 
 BACKBONES = ("small", "lite0", "lite1", "lite2")
 
@@ -53,6 +63,8 @@ class DetrConfig:
     dn_groups: int = 0  # query denoising (DN-DETR): groups of noised ground-truth queries in training; 0: off
     dn_label_noise: float = 0.2  # share of denoising labels flipped to a random class
     dn_box_noise: float = 0.4  # centre shift and width scale, as fractions of the width
+    two_stage: bool = False  # queries selected from encoder-token proposals (see the module doc); thesis: False
+    proposal_width: float = 0.15  # two-stage: an encoder token's initial segment width (share of the image)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -108,6 +120,20 @@ def _out_channels(block: nn.Module) -> int:
     return convs[-1].out_channels
 
 
+def inverse_sigmoid(x: torch.Tensor, eps: float = 1e-5) -> torch.Tensor:
+    x = x.clamp(eps, 1 - eps)
+    return torch.log(x / (1 - x))
+
+
+def segment_encoding(cw: torch.Tensor, d: int) -> torch.Tensor:
+    """``... x 2`` (centre, width) in [0, 1] -> ``... x d`` sinusoids, d/2 per coordinate (a
+    proposal's position as a query, as DAB/DINO encode anchor boxes)."""
+    half = d // 2
+    freq = 10000 ** (2 * torch.arange(half // 2, device=cw.device, dtype=torch.float32) / half)
+    parts = [cw[..., k:k + 1].float() * (2 * math.pi) / freq for k in range(2)]
+    return torch.cat([torch.cat([x.sin(), x.cos()], -1) for x in parts], -1)
+
+
 def sine_encoding(n: int, d: int, device=None) -> torch.Tensor:
     """``n x d`` sinusoidal encoding of the token index (Vaswani et al.): absolute, so a window
     and a whole video share one time scale."""
@@ -144,15 +170,20 @@ class DETR(nn.Module):
             raise ValueError(f"backbone must be one of {BACKBONES}, not {c.backbone!r}")
         self.backbone = (SmallBackbone(c.backbone_width) if c.backbone == "small"
                          else LiteBackbone(f"efficientnet_{c.backbone}", c.pretrained))
+        if c.two_stage and c.dn_groups:
+            raise ValueError("two_stage with query denoising is not implemented: set dn_groups to 0")
         self.stride = 16
         self.input_proj = nn.Conv1d(self.backbone.out_channels, c.d_model, 1)
-        tf = nn.Transformer(c.d_model, c.nheads, c.enc_layers, c.dec_layers, c.dim_feedforward, c.dropout,
-                            batch_first=True)
-        self.encoder, self.decoder = tf.encoder, tf.decoder
-        self.encoder.use_nested_tensor = False  # padded windows: the dense path (the nested one is a prototype)
-        self.query_embed = nn.Embedding(c.num_queries, c.d_model)
+        self.transformer = Transformer(c.d_model, c.nheads, c.enc_layers, c.dec_layers, c.dim_feedforward, c.dropout)
         self.class_embed = nn.Linear(c.d_model, c.num_classes + 1)
         self.segment_embed = MLP(c.d_model, c.d_model, 2, 3)
+        if c.two_stage:  # the encoder tokens' proposal heads and the proposals' query encoding
+            self.enc_output = nn.Sequential(nn.Linear(c.d_model, c.d_model), nn.LayerNorm(c.d_model))
+            self.enc_class = nn.Linear(c.d_model, c.num_classes + 1)
+            self.enc_segment = MLP(c.d_model, c.d_model, 2, 3)
+            self.query_pos_head = MLP(c.d_model, c.d_model, c.d_model, 2)
+        else:
+            self.query_embed = nn.Embedding(c.num_queries, c.d_model)
         if c.dn_groups:
             self.label_enc = nn.Embedding(c.num_classes + 1, c.d_model)
             self.segment_enc = MLP(2, c.d_model, c.d_model, 2)
@@ -200,33 +231,58 @@ class DETR(nn.Module):
     def forward(self, images: torch.Tensor, mask: torch.Tensor | None = None, targets=None) -> dict:
         feats = self.backbone(images).mean(dim=2)  # B x C x W/16: actions span the full height
         src = self.input_proj(feats).transpose(1, 2)  # B x n x d
-        n = src.shape[1]
+        b, n, d = src.shape
         key_mask = self.token_mask(mask, n)
-        memory = self.encoder(src + sine_encoding(n, src.shape[2], src.device), src_key_padding_mask=key_mask)
-        query = self.query_embed.weight[None].expand(len(images), -1, -1)
+        pos = sine_encoding(n, d, src.device)[None].expand(b, -1, -1)
+        memory = self.transformer.encode(src, pos, key_mask)
+        if self.config.two_stage:
+            return self._two_stage(memory, pos, key_mask)
+        query = self.query_embed.weight[None].expand(b, -1, -1)
         tgt = torch.zeros_like(query)
-        dn = self.denoising_queries(targets, len(images), images.device) if self.training and targets else None
+        dn = self.denoising_queries(targets, b, images.device) if self.training and targets else None
         if dn is not None:
             query = torch.cat([query, dn["pos"]], 1)
             tgt = torch.cat([tgt, dn["content"]], 1)
-        # Decoder layers one at a time: every layer's output feeds the auxiliary losses (DETR's
-        # return_intermediate), through the decoder's final norm as in DETR.
-        outs = []
-        for layer in self.decoder.layers:
-            tgt = layer(tgt + query, memory, tgt_mask=None if dn is None else dn["mask"],
-                        memory_key_padding_mask=key_mask)
-            outs.append(self.decoder.norm(tgt) if self.decoder.norm is not None else tgt)
-        hs = torch.stack(outs)  # L x B x (Q + dn) x d
+        hs = self.transformer.decode(tgt, memory, pos, query, key_padding_mask=key_mask,
+                                     tgt_mask=None if dn is None else dn["mask"])  # L x B x (Q + dn) x d
         logits = self.class_embed(hs)
         segments = self.segment_embed(hs).sigmoid()
         q = self.config.num_queries
-        out = {"logits": logits[-1, :, :q], "segments": segments[-1, :, :q],
-               "aux": [{"logits": a[:, :q], "segments": b[:, :q]} for a, b in zip(logits[:-1], segments[:-1])]
-               if self.config.aux_loss else []}
+        out = self._outputs(logits[:, :, :q], segments[:, :, :q])
         if dn is not None:
             out["dn"] = {"logits": logits[:, :, q:], "segments": segments[:, :, q:], "labels": dn["labels"],
                          "target": dn["segments"], "valid": dn["valid"]}
         return out
+
+    def _two_stage(self, memory, pos, key_mask) -> dict:
+        """Every token proposes a segment around itself; the best ``num_queries`` (by their most likely
+        action class) seed the decoder, which predicts refinements of their segments."""
+        c = self.config
+        b, n, d = memory.shape
+        enc = self.enc_output(memory)
+        enc_logits = self.enc_class(enc)
+        centre = (torch.arange(n, device=memory.device, dtype=torch.float32) + 0.5) / n
+        anchor = torch.stack([centre, torch.full_like(centre, c.proposal_width)], -1)
+        enc_segments = (inverse_sigmoid(anchor) + self.enc_segment(enc)).sigmoid()
+        score = enc_logits.softmax(-1)[..., :-1].max(-1).values
+        if key_mask is not None:
+            score = score.masked_fill(key_mask, -1.0)  # a padded token proposes nothing
+        idx = score.topk(min(c.num_queries, n), dim=1).indices  # B x k
+        # the selected proposals are the decoder's starting point, not trained through the selection
+        reference = torch.gather(enc_segments, 1, idx[..., None].expand(-1, -1, 2)).detach()
+        tgt = torch.gather(enc, 1, idx[..., None].expand(-1, -1, d)).detach()
+        query = self.query_pos_head(segment_encoding(reference, d))
+        hs = self.transformer.decode(tgt, memory, pos, query, key_padding_mask=key_mask)
+        segments = (inverse_sigmoid(reference) + self.segment_embed(hs)).sigmoid()
+        out = self._outputs(self.class_embed(hs), segments)
+        out["enc"] = {"logits": enc_logits, "segments": enc_segments}
+        return out
+
+    def _outputs(self, logits, segments) -> dict:
+        """The last layer's predictions, and every earlier layer's for the auxiliary losses."""
+        return {"logits": logits[-1], "segments": segments[-1],
+                "aux": [{"logits": a, "segments": s} for a, s in zip(logits[:-1], segments[:-1])]
+                if self.config.aux_loss else []}
 
     def parameter_groups(self, lr: float, lr_backbone: float, weight_decay: float) -> list[dict]:
         """Two optimizer groups as in DETR: the backbone at its own (lower) learning rate."""
@@ -249,7 +305,8 @@ class LossWeights:
 
 class SetCriterion(nn.Module):
     """DETR's set loss on segments: matched CE (no-object weight ``eos_coef``) + L1 + GIoU,
-    on the last decoder layer and, with aux outputs, on every earlier one."""
+    on the last decoder layer and, with aux outputs, on every earlier one (and on the encoder's
+    proposals of a two-stage model)."""
 
     def __init__(self, num_classes: int, weights: LossWeights = LossWeights(),
                  matcher: HungarianMatcher = HungarianMatcher()):
@@ -281,6 +338,10 @@ class SetCriterion(nn.Module):
         for aux in outputs.get("aux", []):
             p = self.single(aux["logits"], aux["segments"], targets, n)
             loss = loss + w.ce * p["ce"] + w.l1 * p["l1"] + w.giou * p["giou"]
+        enc = outputs.get("enc")
+        if enc is not None:  # two-stage: the encoder tokens' proposals, same matching and losses
+            p = self.single(enc["logits"], enc["segments"], targets, n)
+            loss = loss + w.ce * p["ce"] + w.l1 * p["l1"] + w.giou * p["giou"]
         dn = outputs.get("dn")
         if dn is not None:  # denoising: every layer reconstructs the known ground truth, no matching
             v = dn["valid"]
@@ -308,5 +369,6 @@ def postprocess(outputs: dict) -> list[dict]:
     return [{"labels": l, "scores": s, "segments": g} for l, s, g in zip(labels, scores, se)]
 
 
-__all__ = ["BACKBONES", "DetrConfig", "DETR", "SmallBackbone", "LiteBackbone", "sine_encoding", "LossWeights",
+__all__ = ["BACKBONES", "DetrConfig", "DETR", "SmallBackbone", "LiteBackbone", "sine_encoding", "segment_encoding",
+           "inverse_sigmoid", "LossWeights",
            "SetCriterion", "postprocess"]
