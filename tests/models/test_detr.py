@@ -120,14 +120,16 @@ def synthetic_videos(n, seed, width=192, height=16, classes=3):
     return out
 
 
-def test_detr_learns_to_find_segments_on_synthetic_videos():
+@pytest.mark.parametrize("two_stage, epochs", [(False, 60), (True, 30)])
+def test_detr_learns_to_find_segments_on_synthetic_videos(two_stage, epochs):
     from thesis_lib.metrics.segmentation import evaluate
     from thesis_lib.training.detection import DetectionTrainConfig, fit_detr, ground_truth, predict_detr
 
     torch.manual_seed(0)
     train, test = synthetic_videos(16, 0), synthetic_videos(4, 1)
-    model = DETR(DetrConfig(num_classes=3, **{**TINY, "backbone_width": 16, "d_model": 64, "num_queries": 8}))
-    cfg = DetectionTrainConfig(epochs=60, crops_per_video=1, window=192, batch_size=8, lr=1e-3, lr_backbone=1e-3,
+    model = DETR(DetrConfig(num_classes=3, two_stage=two_stage, **{**TINY, "backbone_width": 16, "d_model": 64,
+                                                                    "num_queries": 8}))
+    cfg = DetectionTrainConfig(epochs=epochs, crops_per_video=1, window=192, batch_size=8, lr=1e-3, lr_backbone=1e-3,
                                warmup_steps=10, seed=0)
     fit = fit_detr(model, train, cfg)
     assert fit.history[-1]["loss"] < 0.5 * fit.history[0]["loss"]
@@ -181,19 +183,3 @@ def test_two_stage_selects_one_query_per_unpadded_token_and_trains_its_proposals
     with pytest.raises(ValueError, match="two_stage"):
         DETR(DetrConfig(num_classes=3, two_stage=True, dn_groups=2, **TINY))
 
-
-def test_two_stage_detr_learns_to_find_segments_on_synthetic_videos():
-    from thesis_lib.metrics.segmentation import evaluate
-    from thesis_lib.training.detection import DetectionTrainConfig, fit_detr, ground_truth, predict_detr
-
-    torch.manual_seed(0)
-    train, test = synthetic_videos(16, 0), synthetic_videos(4, 1)
-    model = DETR(DetrConfig(num_classes=3, two_stage=True, **{**TINY, "backbone_width": 16, "d_model": 64,
-                                                              "num_queries": 8}))
-    cfg = DetectionTrainConfig(epochs=30, crops_per_video=1, window=192, batch_size=8, lr=1e-3, lr_backbone=1e-3,
-                               warmup_steps=10, seed=0)
-    fit = fit_detr(model, train, cfg)
-    assert fit.history[-1]["loss"] < 0.5 * fit.history[0]["loss"]
-    preds = {v.name: predict_detr(model, v, 192) for v in test}
-    res = evaluate(ground_truth(test), preds, 0.5)
-    assert res["mAP_video"] > 0.5, res
