@@ -254,3 +254,18 @@ def test_command_line(results, tmp_path, capsys):
     (root / "regenerated" / "bad.csv").write_text("nonsense\n")
     assert main(["compare", "--profile", PROFILE, "--results-base", str(tmp_path)]) == 2
     assert "bad.csv" in capsys.readouterr().err
+
+
+def test_cells_scored_on_the_available_subset_carry_the_subset_warning(tmp_path):
+    from thesis_lib.data.pku_mmd_videos import SUBSET_SUFFIX
+
+    out = Outputs("05_test", PROFILE, base=tmp_path)
+    title = "PKU-MMD cross-view" + SUBSET_SUFFIX
+    out.cells([Cell("6.3", "pva", "nRM TSSI 3×RGB mAP_video", 45.0, "result", "%", "real", note=f"ours, {title}")])
+    Outputs("03_test", PROFILE, base=tmp_path).cells([Cell("3.6", "Ours (Sparse, Raw)", "Accuracy", 95.0, "result",
+                                                            "%", "real")])
+    report = compare(PROFILE, base=tmp_path).read_text()
+    subset = (tmp_path / PROFILE / "tables" / "table_6.3.md").read_text()
+    full = (tmp_path / PROFILE / "tables" / "table_3.6.md").read_text()
+    assert "**Subset of the test set" in subset and "**Subset of the test set" not in full
+    assert report.count("**Subset of the test set") == 1  # in REPORT.md's copy of Table 6.3 only

@@ -41,6 +41,7 @@ from pathlib import Path
 
 from ..config import PROFILES, check_profile, git_revision, results_dir
 from ..data.errors import DatasetFormatError
+from ..data.pku_mmd_videos import SUBSET_SUFFIX
 from ..experiments.base import KINDS
 from ..outputs import LONG_COLUMNS, SOURCES, atomic_write_bytes, markdown_table
 from .tables import ThesisTable, load_tables, table_sort_key
@@ -61,6 +62,11 @@ NOT_IN_THESIS = "not in thesis"
 NO_THESIS_VALUE = "thesis prints no value"
 SYNTHETIC_WARNING = ("**Warning: cells marked synthetic were computed on synthetic stand-in data, not on the "
                      "thesis's datasets; their deltas are not comparable with the thesis.**")
+#: A cell whose note names this was scored on the test files present, not the whole test set.
+SUBSET_MARK = SUBSET_SUFFIX.strip(" ()")
+SUBSET_WARNING = ("**Subset of the test set: cells whose note says \"{mark}\" were scored on the test videos "
+                  "present under the data root, not on the thesis's full test set; their deltas compare "
+                  "different test sets.**").format(mark=SUBSET_MARK)
 #: First line of every Markdown file this module writes, so a later run recognises its own files.
 MARKER = "<!-- written by thesis_lib.thesis.compare -->"
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".svg", ".pdf", ".gif")
@@ -353,6 +359,8 @@ def table_markdown_body(comp: TableComparison, profile: str, heading: str = "#")
              f"units: {units} · status: {comp.status}", ""]
     if "synthetic" in sources:
         lines += [SYNTHETIC_WARNING, ""]
+    if any(c.regenerated is not None and SUBSET_MARK in (c.regenerated.note or "") for c in comp.cells):
+        lines += [SUBSET_WARNING, ""]
     if t is None:
         lines += [f"**Table {comp.id} is not in params/thesis_tables.yaml: nothing to compare with.**", ""]
     header = [t.row_header if t else "Row", "Column", "Thesis", "Regenerated", "Std", "Delta", "Kind", "Source",
