@@ -24,15 +24,15 @@ seeds: [0, 1, 2]               # seeds of the headline rows (Skeleton, Skeleton 
 other_seeds: [0]               # seeds of the other four rows (budget)
 # Preprocessing (thesis_lib.representations.graph_input). The thesis: IMU "resampled to be of the
 # same length as the target modality T_Skl" (§4.3.1), then both "need to be adjusted to have an
-# equal sequence length" (§4.3.3): the fused graph is one sequence, so skeleton and IMU nodes are
-# padded alike. Loop padding (the public code's skeleton padding) for both; the public code
-# zero-pads the IMU, which pairs looped skeleton frames with 0 g / 0 deg/s (probe in the notebook).
+# equal sequence length" (§4.3.3); either padding of the IMU satisfies that. The choice is measured:
+# the probe (each training subject held out once, results/default/tables/4_preprocessing_probe.md)
+# favours the public code's IMU zero padding over loop padding, so the default keeps the public code.
 frames: 64                     # T; the public code's 128 (longest skeleton 125) in the thesis profile
 pad: loop                      # skeleton: repeat the sequence to T (public code)
-imu_pad: loop                  # IMU: as the skeleton (thesis text); the public code's "zero" is the alternative
-# imu_scale raw (the public code): g and deg/s. With loop padding the model's input batch norm
-# (one statistic per node-channel) makes any per-channel affine rescaling exactly irrelevant, so
-# "standardise" would give the same network function (tested); it differs only with zero padding.
+imu_pad: zero                  # IMU: zeros after the recording (public code, the probe's winner); "loop" the alternative
+# imu_scale raw (the public code, the probe's winner under zero padding): g and deg/s. With loop
+# padding the input batch norm (one statistic per node-channel) makes any per-channel affine
+# rescaling exactly irrelevant (tested); with zero padding the scale moves the padded zeros.
 imu_scale: raw                 # g and deg/s, as the public code (see the comment above)
 centre: true                   # 2s-AGCN pre-normalisation (public code): centre joint at the origin
 rotate: true                   # ... and the body frame of the first frame
@@ -48,6 +48,7 @@ channels: null                 # null: the thesis's 10 AGCN blocks (64..256); a 
 probe: true                    # the preprocessing probe on held-out training subjects (~7 min of the budget)
 probe_frames: 64               # the probe's T
 probe_epochs: 6                # the probe's epochs (one cosine cycle)
+probe_folds: null              # training subjects held out in turn (null: all four); one fit per fold and setting
 num_workers: 0                 # DataLoader processes; 0 on a 2-core CPU (the input is in memory)
 accelerator: auto              # Lightning's Trainer(accelerator=...)
 devices: auto                  # Lightning's Trainer(devices=...)

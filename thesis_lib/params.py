@@ -237,6 +237,7 @@ class FusionGcn(NotebookParams):
     probe: bool
     probe_frames: int
     probe_epochs: int
+    probe_folds: int | None
     num_workers: int
     accelerator: str
     devices: int | str | list[int]

@@ -8,3 +8,4 @@ epochs: 1
 channels: [8, 8, 16]
 probe_frames: 16
 probe_epochs: 1
+probe_folds: 1

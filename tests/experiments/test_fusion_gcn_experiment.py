@@ -102,7 +102,32 @@ def test_validation_selection_and_probe_never_use_the_test_part(stand_in):
                                          "b": fg.Preprocessing(frames=8, imu_pad="zero", imu_scale="standardise")},
                                   cfg, channels=(4,))
     assert [r[0] for r in rows] == ["a", "b"] and all(len(r) == len(fg.PROBE_HEADER) for r in rows)
-    assert all(r[5] + r[6] == len(tiny.train) for r in rows)  # fit + validation = the training part
+    fit, val = fg.PROBE_HEADER.index("fit samples"), fg.PROBE_HEADER.index("val samples")
+    for r in rows:  # fit + validation = the training part, in every fold
+        assert all(int(f) + int(v) == len(tiny.train) for f, v in zip(r[fit].split(" / "), r[val].split(" / ")))
+
+
+def test_subject_folds_hold_out_each_training_subject_once(stand_in):
+    prep = fg.prepare(stand_in, "cross_subject", per_class=2)
+    subjects = np.unique(prep.groups[prep.train])
+    assert len(subjects) >= 2
+    folds = fg.subject_folds(prep)
+    assert len(folds) == len(subjects)
+    held = [set(prep.groups[v].tolist()) for _, v in folds]
+    assert held == [{int(s)} for s in subjects]  # one subject each, in order, every one once
+    for fit, v in folds:
+        assert not set(fit) & set(v) and set(fit) | set(v) == set(prep.train.tolist())
+        assert not set(v) & set(prep.test.tolist())
+    assert len(fg.subject_folds(prep, 1)) == 1
+
+
+def test_probe_winner_is_the_best_mean():
+    def line(pad, scale, acc):
+        r = [""] * len(fg.PROBE_HEADER)
+        r[1], r[2], r[fg.PROBE_HEADER.index("val accuracy")] = pad, scale, acc
+        return r
+    assert fg.probe_winner([line("zero", "raw", 60.0), line("loop", "raw", 61.5)]) == ("loop", "raw")
+    assert fg.probe_winner([line("zero", "raw", "70.1"), line("zero", "standardise", "64.8")]) == ("zero", "raw")
 
 
 def test_standardised_imu_uses_training_statistics_only(tiny):

@@ -12,7 +12,7 @@ the reason (:func:`not_regenerated`), so that their data paths can be wired in l
 Besides the thesis cells: the parameter counts of §4.4.4 (:func:`parameter_rows`), the classes
 most improved by fusion (:func:`improved_classes`, the UTD-MHAD analogue of Table 4.3, which
 the thesis gives for MMAct), confusion matrices (:func:`confusion_figures`), and the short
-preprocessing probe on a validation split of the training subjects (:func:`probe_preprocessing`).
+preprocessing probe, each training subject held out once (:func:`probe_preprocessing`).
 
 Selection never sees the test split: the final epoch (thesis §4.4: "the final epoch of the
 trained model"), or the best validation accuracy on training subjects held out per seed.
@@ -39,8 +39,8 @@ __all__ = ["FusionRow", "Preprocessing", "TABLE_4_1_ROWS", "TABLE_4_2_ROWS", "RE
            "THESIS_PARAMETERS", "CONFUSION_FIGURES", "prepare", "Prepared", "RowResult", "row_inputs", "run_row",
            "run_table", "train_config", "cells", "not_regenerated", "NOT_REGENERATED_HEADER", "parameter_count",
            "parameter_rows", "PARAMETER_HEADER", "per_class", "improved_classes", "IMPROVED_HEADER",
-           "confusion_figures", "probe_preprocessing", "PROBE_HEADER", "detail_rows", "DETAIL_HEADER",
-           "vs_thesis", "seeds_for"]
+           "confusion_figures", "probe_preprocessing", "probe_winner", "subject_folds", "PROBE_HEADER",
+           "detail_rows", "DETAIL_HEADER", "vs_thesis", "seeds_for"]
 
 
 @dataclass(frozen=True)
@@ -124,7 +124,7 @@ class Preprocessing:
 
     frames: int = 128
     pad: str = "loop"
-    imu_pad: str = "loop"
+    imu_pad: str = "zero"
     imu_scale: str = "raw"
     centre: bool = True
     rotate: bool = True
@@ -341,33 +341,65 @@ def vs_thesis(results: dict[str, RowResult], thesis_table, column: str = "Acc") 
 
 # -- the preprocessing probe ------------------------------------------------------------------
 
-PROBE_HEADER = ("setting", "IMU pad", "IMU scale", "val accuracy", "val subjects", "fit samples", "val samples",
-                "epochs", "frames", "s / epoch")
+PROBE_HEADER = ("setting", "IMU pad", "IMU scale", "val accuracy", "std", "per fold", "val subjects", "fit samples",
+                "val samples", "epochs", "frames", "s / epoch")
+
+
+def subject_folds(prepared: Prepared, folds: int | None = None, *, val_fraction: float = 0.25,
+                  seed: int = 0) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(fit, validation) pairs from the training part: each of the first ``folds`` training subjects
+    (sorted; ``None``: all of them) held out once, the others fitted, so a choice rests on every
+    training subject rather than on one. Without subject ids (or with one subject) a single
+    stratified carve of ``val_fraction``."""
+    groups = prepared.groups
+    train_groups = np.unique(groups[prepared.train]) if groups is not None else np.array([])
+    if len(train_groups) < 2:
+        return [_carve(prepared, val_fraction)(seed)]
+    chosen = train_groups if folds is None else train_groups[:int(folds)]
+    g = groups[prepared.train]
+    return [(np.sort(prepared.train[g != s]), np.sort(prepared.train[g == s])) for s in chosen]
 
 
 def probe_preprocessing(prepared: Prepared, settings: dict[str, Preprocessing], config, *,
-                        variant: str = "Skeleton + IMU (Center)", val_fraction: float = 0.25, seed: int = 0,
+                        variant: str = "Skeleton + IMU (Center)", folds: int | None = None,
+                        val_fraction: float = 0.25, seed: int = 0,
                         channels: Sequence[int] | None = None) -> list[list]:
     """Each preprocessing setting trained on training subjects and scored on held-out *training*
-    subjects (the test split is not touched): one line per setting for :data:`PROBE_HEADER`."""
+    subjects (the test split is not touched), once per fold of :func:`subject_folds`: one line per
+    setting for :data:`PROBE_HEADER`, the mean and std over folds and each fold's accuracy."""
     from ..models.fusion import fusion_gcn
     from ..progress import steps
     from ..training.graph import GraphDataModule, fit_and_test
 
-    fit_idx, val_idx = _carve(prepared, val_fraction)(seed)
-    val_subjects = sorted({int(g) for g in prepared.groups[val_idx]}) if prepared.groups is not None else []
+    splits = subject_folds(prepared, folds, val_fraction=val_fraction, seed=seed)
     kwargs = {} if channels is None else {"channels": tuple(channels)}
     cfg = dataclasses.replace(config, seed=int(seed), selection="last")
-    rows = []
-    for name in steps(list(settings), "preprocessing probe"):
-        prep = settings[name]
+    scores: dict[str, list[float]] = {name: [] for name in settings}
+    seconds: dict[str, list[float]] = {name: [] for name in settings}
+    for name, k in steps([(n, k) for n in settings for k in range(len(splits))], "preprocessing probe",
+                         label=lambda nk: f"{nk[0]}, fold {nk[1] + 1}/{len(splits)}"):
+        prep, (fit_idx, val_idx) = settings[name], splits[k]
         inputs = row_inputs(prepared, variant, prep, fit_idx)
         # The validation subjects take the test role here; selection stays the final epoch.
         dm = GraphDataModule(inputs, prepared.labels, fit_idx, [], val_idx, batch_size=cfg.batch_size,
                              num_workers=cfg.num_workers, class_names=prepared.class_names)
         res = fit_and_test(dm, lambda: fusion_gcn(prepared.num_classes, variant, **kwargs), cfg,
                            num_classes=prepared.num_classes)
-        rows.append([name, prep.imu_pad, prep.imu_scale, round(percent(res.metrics["accuracy"]), 2),
-                     " ".join(map(str, val_subjects)), len(fit_idx), len(val_idx), res.epochs_trained, prep.frames,
-                     round(res.fit_seconds / max(res.epochs_trained, 1), 1)])
+        scores[name].append(percent(res.metrics["accuracy"]))
+        seconds[name].append(res.fit_seconds / max(res.epochs_trained, 1))
+        epochs = res.epochs_trained
+    held = [sorted({int(g) for g in prepared.groups[v]}) if prepared.groups is not None else [] for _, v in splits]
+    rows = []
+    for name, prep in settings.items():
+        mean, std = mean_std(scores[name])
+        rows.append([name, prep.imu_pad, prep.imu_scale, round(mean, 2), round(std, 2),
+                     " / ".join(f"{a:.1f}" for a in scores[name]), " / ".join(" ".join(map(str, h)) for h in held),
+                     " / ".join(str(len(f)) for f, _ in splits), " / ".join(str(len(v)) for _, v in splits),
+                     epochs, prep.frames, round(float(np.mean(seconds[name])), 1)])
     return rows
+
+
+def probe_winner(rows: Sequence[Sequence]) -> tuple[str, str]:
+    """(IMU pad, IMU scale) of the probe line with the highest mean validation accuracy."""
+    best = max(rows, key=lambda r: float(r[PROBE_HEADER.index("val accuracy")]))
+    return str(best[1]), str(best[2])
