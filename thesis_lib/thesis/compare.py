@@ -12,8 +12,10 @@ thesis table with regenerated cells, writes
   data source, with a bold warning where the cells come from synthetic data (their deltas are
   shown but are not comparable with the thesis);
 
+``tables/findings.{csv,md}``: the thesis's qualitative findings (orderings of cells, e.g. "pva
+beats p"), each checked on the thesis's numbers and on ours (:mod:`thesis_lib.thesis.findings`);
 and ``REPORT.md``, which lists every thesis table of ``params/thesis_tables.yaml`` with its
-status, the regenerated tables side by side, the executed notebooks and the figures.
+status, the findings, the regenerated tables side by side, the executed notebooks and the figures.
 
 A table's status says what its cells are (``Cell.kind``), because a dataset count or an image
 height is not a reproduced experiment: an *experiment* (any ``result`` cell) on real data, on
@@ -33,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import math
 import re
 import sys
@@ -44,6 +47,7 @@ from ..data.errors import DatasetFormatError
 from ..data.pku_mmd_videos import SUBSET_SUFFIX
 from ..experiments.base import KINDS
 from ..outputs import LONG_COLUMNS, SOURCES, atomic_write_bytes, markdown_table
+from . import findings as thesis_findings
 from .tables import ThesisTable, load_tables, table_sort_key
 
 CELL_COLUMNS = ("row", "column", "thesis", "regenerated", "std", "delta", "kind", "unit", "source", "seeds")
@@ -400,7 +404,8 @@ def _is_own_file(path: Path) -> bool:
             first = f.readline().rstrip("\n")
     except (OSError, UnicodeDecodeError):
         return False
-    return first == MARKER if path.suffix == ".md" else first in (",".join(CELL_COLUMNS), ",".join(_OLD_CELL_COLUMNS))
+    return first == MARKER if path.suffix == ".md" else first in (",".join(CELL_COLUMNS), ",".join(_OLD_CELL_COLUMNS),
+                                                                  ",".join(thesis_findings.HEADER))
 
 
 def headline(comparisons: list[TableComparison]) -> str:
@@ -429,8 +434,22 @@ def headline(comparisons: list[TableComparison]) -> str:
     return f"Thesis tables: {len(thesis)} — " + "; ".join(parts)
 
 
+FINDINGS_STEM = "findings"
+FINDINGS_INTRO = ("Each statement of the thesis's results sections that orders table cells, checked on the thesis's "
+                  "own numbers and on the regenerated ones (`thesis_lib.thesis.findings`). Gap = the lowest of the "
+                  "cells said to be higher minus the highest of those said to be lower (positive: it holds). A note "
+                  "says where the regenerated cells were trained for different numbers of epochs or the gap is "
+                  "within the seeds' spread: there the ordering does not test the claim.")
+
+
+def findings_markdown(checks: list, profile: str, revision: str) -> str:
+    rows = thesis_findings.findings_table(checks)
+    return (f"**The thesis's findings, checked** (profile: {profile}, revision: {revision})\n\n{FINDINGS_INTRO}\n\n"
+            + markdown_table(thesis_findings.HEADER, rows))
+
+
 def report_markdown(comparisons: list[TableComparison], warnings: list[str], profile: str, root: Path,
-                    revision: str) -> str:
+                    revision: str, checks: list | None = None) -> str:
     out = [f"# Regenerated results compared with the thesis (profile `{profile}`)", "",
            f"- Profile: `{profile}`",
            f"- Git revision: `{revision}`",
@@ -458,6 +477,10 @@ def report_markdown(comparisons: list[TableComparison], warnings: list[str], pro
                      ", ".join(c.notebooks) or "—"])
     out += [markdown_table(header, rows).rstrip("\n"), "", "## Warnings", ""]
     out += [f"- {w}" for w in warnings] or ["None."]
+    if checks:
+        out += ["", "## The thesis's findings", "", FINDINGS_INTRO, "",
+                markdown_table(thesis_findings.HEADER, thesis_findings.findings_table(checks)).rstrip("\n"),
+                "", f"CSV: [tables/{FINDINGS_STEM}.csv](tables/{FINDINGS_STEM}.csv)"]
     out += ["", "## Regenerated tables", ""]
     regenerated = [c for c in comparisons if c.regenerated]
     if not regenerated:
@@ -469,7 +492,8 @@ def report_markdown(comparisons: list[TableComparison], warnings: list[str], pro
     out += [f"- [{p}]({p})" + (" — **failed**" if p.endswith(".FAILED.ipynb") else "") for p in nbs] or ["None."]
     out += ["", "## Figures", ""]
     out += [f"- [{p}]({p})" for p in _rel_links(root, "figures", IMAGE_SUFFIXES)] or ["None."]
-    own = {f"tables/{c.file_stem}{ext}" for c in regenerated for ext in (".csv", ".md")}
+    own = {f"tables/{stem}{ext}" for stem in [c.file_stem for c in regenerated] + [FINDINGS_STEM]
+           for ext in (".csv", ".md")}
     others = [p for p in _rel_links(root, "tables", (".md",)) if p not in own]
     out += ["", "## Other tables", ""]
     out += [f"- [{p}]({p})" for p in others] or ["None."]
@@ -481,7 +505,12 @@ def compare(profile: str, base: str | Path | None = None, tables_path: str | Pat
     check_profile(profile)
     root = results_dir(profile, base)
     tables = load_tables(tables_path)
-    comparisons, warnings = build_comparisons(tables, read_regenerated(root), profile)
+    regenerated = read_regenerated(root)
+    comparisons, warnings = build_comparisons(tables, regenerated, profile)
+    revision = git_revision()
+    checks = thesis_findings.check_all(tables, regenerated, thesis_findings.epoch_budgets(root / "tables"))
+    if not any(c.gap is not None for c in checks):
+        checks = []  # nothing regenerated that a finding orders
     written = set()
     for comp in comparisons:
         if not comp.regenerated:
@@ -495,8 +524,19 @@ def compare(profile: str, base: str | Path | None = None, tables_path: str | Pat
     for path in sorted((root / "tables").glob("table_*")) if (root / "tables").is_dir() else []:
         if path not in written and path.suffix in (".csv", ".md") and _is_own_file(path):
             path.unlink()
+    findings_csv, findings_md = (root / "tables" / f"{FINDINGS_STEM}{ext}" for ext in (".csv", ".md"))
+    if checks:
+        findings_csv.parent.mkdir(parents=True, exist_ok=True)
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerows([thesis_findings.HEADER, *thesis_findings.findings_table(checks)])
+        atomic_write_bytes(findings_csv, buf.getvalue().encode())
+        atomic_write_bytes(findings_md, (MARKER + "\n" + findings_markdown(checks, profile, revision)).encode())
+    else:
+        for path in (findings_csv, findings_md):
+            if path.is_file() and _is_own_file(path):
+                path.unlink()
     report = root / "REPORT.md"
-    atomic_write_bytes(report, report_markdown(comparisons, warnings, profile, root, git_revision()).encode())
+    atomic_write_bytes(report, report_markdown(comparisons, warnings, profile, root, revision, checks).encode())
     return report
 
 
