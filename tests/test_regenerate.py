@@ -493,3 +493,42 @@ def test_a_smoke_notebook_runs_offline_and_twice_gives_identical_tables(tmp_path
     differ = [str(t) for t in tables if (a / t).read_bytes() != (b / t).read_bytes()]
     assert not differ, f"same seed, different bytes: {differ}"
     assert (a / "REPORT.md").read_bytes() == (b / "REPORT.md").read_bytes()
+
+
+def test_dry_run_status_says_what_would_run_and_which_inputs_changed(tmp_path, capsys):
+    nb = tmp_path / "01_x.ipynb"
+    _notebook(nb, "pass")
+    results = tmp_path / "results"
+    (results / "manifest").mkdir(parents=True)
+    job = rg.Job(nb, {"epochs": 3}, (), (), results / ".state" / "01_x.json")
+    assert rg.job_status(job, "smoke", results, None).state == "never run"
+    (results / "manifest" / "01_x.json").write_text(json.dumps({"modules": ["thesis_lib/config.py"]}))
+    job.state.parent.mkdir(parents=True)
+
+    def record(**extra):
+        job.state.write_text(json.dumps({"fingerprint": rg.fingerprint(job, "smoke", results, None), "seconds": 65,
+                                         "inputs": rg.inputs(job, "smoke", results, None), **extra}))
+
+    record()
+    assert rg.job_status(job, "smoke", results, None).line() == "01_x: current"
+    job.params["epochs"] = 4
+    st = rg.job_status(job, "smoke", results, None)
+    assert (st.state, st.changed) == ("changed", ("param epochs",))
+    assert st.line() == "01_x: would run, changed: param epochs; last run took 1m05s"
+    nb.write_text(nb.read_text() + " ")
+    assert rg.job_status(job, "smoke", results, None).changed == ("01_x.ipynb", "param epochs")
+    record(inputs=None)  # a record written before per-input digests: stale or not, but no details
+    assert rg.job_status(job, "smoke", results, None).state == "current"
+    job.params["epochs"] = 5
+    st = rg.job_status(job, "smoke", results, None)
+    assert st.state == "changed" and st.changed == () and "predates" in st.line()
+    job.state.write_text(json.dumps({"fingerprint": None, "seconds": 65}))
+    assert rg.job_status(job, "smoke", results, None).state == "interrupted or still running"
+    # the command line: nothing runs, every chapter notebook is listed
+    from thesis_lib.__main__ import main
+
+    assert main(["regenerate", "--dry-run", "--profile", "smoke", "--results-base", str(tmp_path / "none")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("00_") and all(": would run, never run" in line for line in out[:-1])
+    assert out[-1].startswith(f"{len(out) - 1} of {len(out) - 1} would run")
+    assert not (tmp_path / "none").exists()

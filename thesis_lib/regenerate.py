@@ -20,7 +20,9 @@ its source, its parameter files, environment.txt, the thesis_lib files it import
 its manifest by :class:`thesis_lib.outputs.Outputs`), the resolved data root, and the identity of
 the data folders it reads (``SHA256SUMS`` where present, else every file's name and size).
 ``--force`` runs it anyway. A run that was interrupted (killed, failed) is never taken as complete:
-the runner clears a notebook's record before executing it and writes it only after success.
+the runner clears a notebook's record before executing it and writes it only after success. The
+record keeps a digest per input beside the fingerprint, so ``--dry-run`` (:func:`status`) lists
+what would run and which inputs changed, without running anything.
 
 Parts. A notebook longer than a session (about an hour on the default CPU) is run in parts: its
 profile file maps part names to parameter overrides (``parts:``, :func:`thesis_lib.params.load_parts`),
@@ -206,6 +208,74 @@ def fingerprint(job: Job, profile: str, root: Path, data_root: Path | None) -> s
     return h.hexdigest()
 
 
+def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[str, str] | None:
+    """What :func:`fingerprint` hashes, one short digest per input (``param epochs``, ``data
+    utd_mhad``, a notebook, ``environment.txt``, each library file), or None if the job never
+    completed. Recorded beside the fingerprint, so that :func:`status` can say *what* changed."""
+    manifest = root / "manifest" / f"{job.name}.json"
+    if not manifest.exists():
+        return None
+    modules = json.loads(manifest.read_text()).get("modules", [])
+
+    def digest(data: bytes) -> str:
+        return hashlib.sha256(data).hexdigest()[:16]
+
+    def value(x) -> bytes:
+        return json.dumps(x, sort_keys=True, default=str).encode()
+
+    out = {"profile": digest(value(profile)), "data root": digest(value(str(data_root) if data_root else None))}
+    out |= {f"data {k}": digest(value(v)) for k, v in data_identity(data_root, job.reads).items()}
+    out |= {f"param {k}": digest(value(v)) for k, v in job.params.items()}
+    for key, path in [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
+            [(m, REPO_ROOT / m) for m in modules]:
+        out[key] = digest(path.read_bytes() if path.exists() else b"<missing>")
+    return out
+
+
+@dataclass(frozen=True)
+class JobStatus:
+    """Whether a job would run, and why: ``current``, ``never run``, ``interrupted or still running``
+    (its record is cleared while it runs) or ``changed``."""
+
+    name: str
+    state: str
+    changed: tuple[str, ...] = ()  # the inputs that differ (where the record has them)
+    seconds: float | None = None   # the last run's wall time
+
+    def line(self) -> str:
+        if self.state == "current":
+            return f"{self.name}: current"
+        why = self.state
+        if self.state == "changed":
+            why += (": " + ", ".join(self.changed) if self.changed else
+                    " (the record predates per-input digests; the next run records them)")
+        took = f"; last run took {duration(self.seconds)}" if self.seconds else ""
+        return f"{self.name}: would run, {why}{took}"
+
+
+def job_status(job: Job, profile: str, root: Path, data_root: Path | None) -> JobStatus:
+    last = job.last
+    if not last:
+        return JobStatus(job.name, "never run")
+    if not last.get("fingerprint"):
+        return JobStatus(job.name, "interrupted or still running", seconds=last.get("seconds"))
+    if last["fingerprint"] == fingerprint(job, profile, root, data_root):
+        return JobStatus(job.name, "current", seconds=last.get("seconds"))
+    now, then = inputs(job, profile, root, data_root) or {}, last.get("inputs") or {}
+    changed = tuple(k for k in sorted(set(now) | set(then)) if now.get(k) != then.get(k)) if then else ()
+    return JobStatus(job.name, "changed", changed, last.get("seconds"))
+
+
+def status(profile: str, only: list[str] | None = None, base: str | Path | None = None,
+           data_root: str | None = None, notebook_dir: Path = NOTEBOOK_DIR, staged: bool = False) -> list[JobStatus]:
+    """For every job :func:`regenerate` would consider: would it run, and why (nothing is run)."""
+    check_profile(profile)
+    root = results_dir(profile, Path(base).resolve() if base else None)
+    resolved = resolve_data_root(data_root)
+    jobs = select([j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)], only)
+    return [job_status(j, profile, root, resolved) for j in jobs]
+
+
 def check_data(jobs: list[Job], data_root: Path | None, given: str | None = None) -> None:
     """Raise one :class:`DataMissing` naming every folder that a ``require_real`` notebook lacks."""
     missing: dict[str, list[str]] = {}
@@ -380,7 +450,8 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
         seconds = round(time.perf_counter() - t0, 1)
         finished.add(name)
         atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, profile, root, resolved),
-                                                  "seconds": seconds}).encode())
+                                                  "seconds": seconds,
+                                                  "inputs": inputs(job, profile, root, resolved)}).encode())
         print(f"[{i}/{n}] {name}: done in {duration(seconds)}; elapsed {duration(time.perf_counter() - t_start)}"
               + _left(estimate, finished), flush=True)
     report = compare(profile, base=base)
@@ -407,6 +478,8 @@ profiles (params/NN_name.yaml is the base, params/<profile>/NN_name.yaml what a 
   thesis   the thesis protocol on the real datasets (GPU); require_real is set, so missing data
            folders are an error, reported all at once before any notebook runs
 
+dry run:   --dry-run lists every notebook (part) as current or would run, with the reason: never
+           run, interrupted, or the inputs that changed (param epochs, thesis_lib/models/detr.py, ...)
 skipping:  a notebook is skipped when its source, its parameter values (comments in the
            parameter files do not count), environment.txt, the thesis_lib files it imported, the resolved data root and the identity of the data
            it reads (each folder's SHA256SUMS, else file names and sizes) are unchanged since its
@@ -437,12 +510,25 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="folder with the real datasets (default: $THESIS_DATA_ROOT, else ../shared/data)")
     parser.add_argument("--force", action="store_true", help="run notebooks even if unchanged")
     parser.add_argument("--no-progress", action="store_true", help="no per-cell progress bar")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="run nothing: list what would run and why (the inputs changed since the last run)")
     parser.add_argument("--staged", action="store_true",
                         help="also run notebooks/staged/ (chapters whose default-profile results are not committed "
                              "yet; they run in the smoke profile in CI)")
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.dry_run:
+        try:
+            found = status(args.profile, args.only, args.results_base, args.data_root, staged=args.staged)
+        except P.ParamsError as e:
+            print(f"regenerate: {e}", file=sys.stderr)
+            return 2
+        for s in found:
+            print(s.line())
+        stale = [s for s in found if s.state != "current"]
+        print(f"{len(stale)} of {len(found)} would run" + _left({s.name: s.seconds for s in stale}, set()))
+        return 0
     try:
         regenerate(args.profile, args.only, args.results_base, args.data_root, args.force, not args.no_progress,
                    staged=args.staged)
