@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import torch
 
+from thesis_lib import params as P
 from thesis_lib.data import registry
 from thesis_lib.experiments import fusion_gcn as fg
 from thesis_lib.models.fusion import VARIANTS, fusion_gcn
@@ -184,3 +185,13 @@ def test_improved_classes_from_hand_made_accuracies():
     assert len(fg.improved_classes(base, fused, names, top=10)) == 5  # the NaN class is left out
     with pytest.raises(ValueError):
         fg.improved_classes(base, fused[:3], names)
+
+
+def test_default_preprocessing_is_the_committed_probe_winner(committed_table):
+    # The default's imu_pad / imu_scale are the best mean of the preprocessing probe that the part
+    # `others` runs and commits (every training subject held out once): this fails when they part.
+    rows = committed_table("4_preprocessing_probe")
+    assert len(rows) == 3 and all(len(r["per fold"].split(" / ")) == 4 for r in rows)  # four folds, not one
+    winner = fg.probe_winner([[r[h] for h in fg.PROBE_HEADER] for r in rows])
+    for name, p in P.load_parts("03_fusion_gcn", "default").items():
+        assert (p["imu_pad"], p["imu_scale"]) == winner, name
