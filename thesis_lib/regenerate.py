@@ -194,28 +194,37 @@ def fingerprint(job: Job, profile: str, root: Path, data_root: Path | None) -> s
     parameter files: a comment, or another part's overrides, change nothing), the environment pins,
     the library files it imported (by repository-relative path), the data root and the data.
     """
+    files = _input_files(job, root)
+    if files is None:
+        return None
+    h = hashlib.sha256(json.dumps({"profile": profile, "data_root": str(data_root) if data_root else None,
+                                   "data": data_identity(data_root, job.reads), "params": job.params},
+                                  sort_keys=True, default=str).encode())
+    for key, data in files:
+        h.update(key.encode())
+        h.update(data)
+    return h.hexdigest()
+
+
+def _input_files(job: Job, root: Path) -> list[tuple[str, bytes]] | None:
+    """(key, bytes) of the files a job's record depends on: the notebook (under its file name),
+    environment.txt and the library files its manifest lists; None if it never completed."""
     manifest = root / "manifest" / f"{job.name}.json"
     if not manifest.exists():
         return None
     modules = json.loads(manifest.read_text()).get("modules", [])
-    h = hashlib.sha256(json.dumps({"profile": profile, "data_root": str(data_root) if data_root else None,
-                                   "data": data_identity(data_root, job.reads), "params": job.params},
-                                  sort_keys=True, default=str).encode())
-    for key, p in [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
-            [(m, REPO_ROOT / m) for m in modules]:
-        h.update(key.encode())
-        h.update(p.read_bytes() if p.exists() else b"<missing>")
-    return h.hexdigest()
+    paths = [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
+        [(m, REPO_ROOT / m) for m in modules]
+    return [(key, p.read_bytes() if p.exists() else b"<missing>") for key, p in paths]
 
 
 def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[str, str] | None:
     """What :func:`fingerprint` hashes, one short digest per input (``param epochs``, ``data
     utd_mhad``, a notebook, ``environment.txt``, each library file), or None if the job never
     completed. Recorded beside the fingerprint, so that :func:`status` can say *what* changed."""
-    manifest = root / "manifest" / f"{job.name}.json"
-    if not manifest.exists():
+    files = _input_files(job, root)
+    if files is None:
         return None
-    modules = json.loads(manifest.read_text()).get("modules", [])
 
     def digest(data: bytes) -> str:
         return hashlib.sha256(data).hexdigest()[:16]
@@ -226,9 +235,7 @@ def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[s
     out = {"profile": digest(value(profile)), "data root": digest(value(str(data_root) if data_root else None))}
     out |= {f"data {k}": digest(value(v)) for k, v in data_identity(data_root, job.reads).items()}
     out |= {f"param {k}": digest(value(v)) for k, v in job.params.items()}
-    for key, path in [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
-            [(m, REPO_ROOT / m) for m in modules]:
-        out[key] = digest(path.read_bytes() if path.exists() else b"<missing>")
+    out |= {key: digest(data) for key, data in files}
     return out
 
 

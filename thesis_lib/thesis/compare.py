@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
 import math
 import re
 import sys
@@ -46,7 +45,7 @@ from ..config import PROFILES, check_profile, git_revision, results_dir
 from ..data.errors import DatasetFormatError
 from ..data.pku_mmd_videos import SUBSET_SUFFIX
 from ..experiments.base import KINDS
-from ..outputs import LONG_COLUMNS, SOURCES, atomic_write_bytes, markdown_table
+from ..outputs import LONG_COLUMNS, SOURCES, _csv_text, atomic_write_bytes, markdown_table
 from . import findings as thesis_findings
 from .tables import ThesisTable, load_tables, table_sort_key
 
@@ -442,14 +441,17 @@ FINDINGS_INTRO = ("Each statement of the thesis's results sections that orders t
                   "within the seeds' spread: there the ordering does not test the claim.")
 
 
-def findings_markdown(checks: list, profile: str, revision: str) -> str:
-    rows = thesis_findings.findings_table(checks)
-    return (f"**The thesis's findings, checked** (profile: {profile}, revision: {revision})\n\n{FINDINGS_INTRO}\n\n"
-            + markdown_table(thesis_findings.HEADER, rows))
+def _findings_body(rows: list[list]) -> str:
+    return f"{FINDINGS_INTRO}\n\n" + markdown_table(thesis_findings.HEADER, rows)
+
+
+def findings_markdown(rows: list[list], profile: str, revision: str) -> str:
+    """``tables/findings.md``: the lines of :func:`thesis_lib.thesis.findings.findings_table`."""
+    return f"**The thesis's findings, checked** (profile: {profile}, revision: {revision})\n\n" + _findings_body(rows)
 
 
 def report_markdown(comparisons: list[TableComparison], warnings: list[str], profile: str, root: Path,
-                    revision: str, checks: list | None = None) -> str:
+                    revision: str, findings_rows: list[list] | None = None) -> str:
     out = [f"# Regenerated results compared with the thesis (profile `{profile}`)", "",
            f"- Profile: `{profile}`",
            f"- Git revision: `{revision}`",
@@ -477,9 +479,8 @@ def report_markdown(comparisons: list[TableComparison], warnings: list[str], pro
                      ", ".join(c.notebooks) or "—"])
     out += [markdown_table(header, rows).rstrip("\n"), "", "## Warnings", ""]
     out += [f"- {w}" for w in warnings] or ["None."]
-    if checks:
-        out += ["", "## The thesis's findings", "", FINDINGS_INTRO, "",
-                markdown_table(thesis_findings.HEADER, thesis_findings.findings_table(checks)).rstrip("\n"),
+    if findings_rows:
+        out += ["", "## The thesis's findings", "", _findings_body(findings_rows).rstrip("\n"),
                 "", f"CSV: [tables/{FINDINGS_STEM}.csv](tables/{FINDINGS_STEM}.csv)"]
     out += ["", "## Regenerated tables", ""]
     regenerated = [c for c in comparisons if c.regenerated]
@@ -509,8 +510,8 @@ def compare(profile: str, base: str | Path | None = None, tables_path: str | Pat
     comparisons, warnings = build_comparisons(tables, regenerated, profile)
     revision = git_revision()
     checks = thesis_findings.check_all(tables, regenerated, thesis_findings.epoch_budgets(root / "tables"))
-    if not any(c.gap is not None for c in checks):
-        checks = []  # nothing regenerated that a finding orders
+    # nothing regenerated that a finding orders: no findings table
+    findings_rows = thesis_findings.findings_table(checks) if any(c.gap is not None for c in checks) else []
     written = set()
     for comp in comparisons:
         if not comp.regenerated:
@@ -525,18 +526,16 @@ def compare(profile: str, base: str | Path | None = None, tables_path: str | Pat
         if path not in written and path.suffix in (".csv", ".md") and _is_own_file(path):
             path.unlink()
     findings_csv, findings_md = (root / "tables" / f"{FINDINGS_STEM}{ext}" for ext in (".csv", ".md"))
-    if checks:
+    if findings_rows:
         findings_csv.parent.mkdir(parents=True, exist_ok=True)
-        buf = io.StringIO()
-        csv.writer(buf, lineterminator="\n").writerows([thesis_findings.HEADER, *thesis_findings.findings_table(checks)])
-        atomic_write_bytes(findings_csv, buf.getvalue().encode())
-        atomic_write_bytes(findings_md, (MARKER + "\n" + findings_markdown(checks, profile, revision)).encode())
+        atomic_write_bytes(findings_csv, _csv_text(thesis_findings.HEADER, findings_rows).encode())
+        atomic_write_bytes(findings_md, (MARKER + "\n" + findings_markdown(findings_rows, profile, revision)).encode())
     else:
         for path in (findings_csv, findings_md):
             if path.is_file() and _is_own_file(path):
                 path.unlink()
     report = root / "REPORT.md"
-    atomic_write_bytes(report, report_markdown(comparisons, warnings, profile, root, revision, checks).encode())
+    atomic_write_bytes(report, report_markdown(comparisons, warnings, profile, root, revision, findings_rows).encode())
     return report
 
 
