@@ -242,6 +242,7 @@ class FusionGcn(NotebookParams):
     accelerator: str
     devices: int | str | list[int]
     strategy: str
+    threads: int | None  # torch CPU threads (None: torch's default)
 
     DATASETS = ("utd_mhad",)
 
