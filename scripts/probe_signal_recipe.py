@@ -1,0 +1,68 @@
+"""Chapter 3 recipe probe over every training subject (validation only, never the test subjects).
+
+The committed recipe search (notebook 02, part ``search``) holds out one training subject; the
+Chapter 4 probe showed how much one held-out subject can sway a choice (23-80 % across folds). This
+script trains each named recipe of ``params/02_cnn_action_recognition.yaml`` on three of the four
+training subjects and scores the fourth, once per subject, on dense skeleton images (the search's
+row), and prints one JSON line per fit and a mean per recipe. To be folded into
+``signal_images.recipe_search`` (a ``folds`` argument, as ``fusion_gcn.subject_folds``) when
+notebook 02 is next regenerated.
+
+    python scripts/probe_signal_recipe.py "Lite2 ImageNet, 64 px, 40 epochs" [--folds 4] [--threads 1]
+"""
+import argparse
+import json
+import tempfile
+import time
+
+import numpy as np
+import torch
+
+from thesis_lib.data import registry
+from thesis_lib.experiments import signal_images as si
+from thesis_lib.params import load_parts
+
+ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+ap.add_argument("recipes", nargs="+", help="recipe names from the base parameters' `recipes`")
+ap.add_argument("--folds", type=int, default=None, help="held-out training subjects (default: all)")
+ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
+ap.add_argument("--row", default="Ours (Dense, Skeleton)", help="Table 3.4 row (default: the search's)")
+args = ap.parse_args()
+torch.set_num_threads(args.threads)
+
+p = load_parts("02_cnn_action_recognition", "default")["search"]
+known = {r["name"]: si.Recipe.from_params(r) for r in p["recipes"]}
+missing = [n for n in args.recipes if n not in known]
+if missing:
+    raise SystemExit(f"unknown recipe(s) {missing}; the parameters name {list(known)}")
+common = dict(optimizer=p["optimizer"], lr=p["lr"], lr_step_epochs=p["lr_step_epochs"], batch_size=p["batch_size"],
+              accelerator="cpu", devices=1, num_workers=0, weights_path=p["weights_path"], seed=p["seed"],
+              recalibrate_bn=p["recalibrate_bn"], schedule=p["schedule"], weight_decay=p["weight_decay"],
+              arch=p["arch"])
+cfg = si.train_config(epochs=p["epochs"], selection="last", **common)
+utd = si.prepare(registry.open_dataset("utd_mhad", None, require_real=True), "cross_subject",
+                 per_class=p["utd_per_class"])
+spec = next(r for r in si.select_rows("3.4", [args.row]))
+samples, prereduced = si.row_samples(utd.records, spec)
+subjects = np.unique(utd.groups[utd.train])[: args.folds]
+g = utd.groups[utd.train]
+with tempfile.TemporaryDirectory() as logs:
+    for name in args.recipes:
+        recipe = known[name]
+        images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
+                                 cache_root="results/default/cache/representations", prereduced=prereduced)
+        run_cfg = recipe.config(cfg)
+        scores = []
+        for s in subjects:
+            fit, val = np.sort(utd.train[g != s]), np.sort(utd.train[g == s])
+            t0 = time.perf_counter()
+            res = si.run_row(f"probe {name} s{s}", images, utd.labels, fit, [], val, run_cfg, seeds=[p["seed"]],
+                             log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
+                             class_names=utd.class_names)
+            scores.append(100 * res.metrics_mean["accuracy"])
+            print(json.dumps({"recipe": name, "held_out_subject": int(s), "fit": len(fit), "val": len(val),
+                              "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
+                  flush=True)
+        print(json.dumps({"recipe": name, "row": args.row, "folds": len(scores),
+                          "mean": round(float(np.mean(scores)), 1), "std": round(float(np.std(scores)), 1),
+                          "threads": args.threads}), flush=True)
