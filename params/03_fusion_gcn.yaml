@@ -53,4 +53,3 @@ num_workers: 0                 # DataLoader processes; 0 on a 2-core CPU (the in
 accelerator: auto              # Lightning's Trainer(accelerator=...)
 devices: auto                  # Lightning's Trainer(devices=...)
 strategy: auto                 # Lightning's strategy
-threads: null                  # torch CPU threads; null: torch's default (2 here). The thread count changes the digits

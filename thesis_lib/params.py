@@ -242,7 +242,6 @@ class FusionGcn(NotebookParams):
     accelerator: str
     devices: int | str | list[int]
     strategy: str
-    threads: int | None  # torch CPU threads (None: torch's default)
 
     DATASETS = ("utd_mhad",)
 

@@ -34,7 +34,6 @@ from torch.utils.data import DataLoader, Dataset
 from ..metrics.classification import classification_metrics, confusion_matrix
 from ..outputs import portable_path
 from .classification import RunResult, SignalImageClassifier, _EpochRecorder, quiet_lightning, resolve_accelerator
-from .logs import fresh_run_dir
 
 PRECISIONS = ("32-true", "bf16-mixed")
 
@@ -187,7 +186,7 @@ def fit_and_test(datamodule: GraphDataModule, model: nn.Module | Callable[[], nn
             tmp = tempfile.TemporaryDirectory(prefix="gcn_ckpt_")
         ckpt_dir = Path(tmp.name) if tmp else None
     else:
-        run_dir = fresh_run_dir(Path(log_dir) / run_name)  # a rerun replaces the run's record
+        run_dir = Path(log_dir) / run_name
         logger = CSVLogger(save_dir=str(log_dir), name=run_name, version="")
         ckpt_dir = run_dir / "checkpoints"
     recorder = _EpochRecorder()
