@@ -29,7 +29,10 @@ install: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest $(PYTEST_ARGS)
 
+# Notebook 03 has no `threads` parameter yet and its committed results ran on one torch thread:
+# run it that way (the thread count changes its digits), then the rest (03 is current by then).
 reproduce: $(STAMP)
+	OMP_NUM_THREADS=1 $(PY) -m thesis_lib regenerate --profile default --only 03
 	$(PY) -m thesis_lib regenerate --profile default
 
 smoke: $(STAMP)
