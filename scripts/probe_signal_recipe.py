@@ -9,6 +9,13 @@ row), and prints one JSON line per fit and a mean per recipe. To be folded into
 notebook 02 is next regenerated.
 
     python scripts/probe_signal_recipe.py "Lite2 ImageNet, 64 px, 40 epochs" [--folds 4] [--threads 1]
+
+Measured on main at abbf228 (the default parameters, dense skeleton, one thread each, two side by
+side; validation accuracy % with training subject 1 / 3 / 5 / 7 held out):
+Lite0 ImageNet 64 px 40 epochs 86.0 / 84.3 / 83.3 / 90.7, mean 86.1 +- 2.9 (~4 min per fold);
+Lite2 ImageNet 64 px 40 epochs 81.3 / 81.5 / 84.3 / 84.3, mean 82.8 +- 1.4 (~5 min per fold).
+The subject-7 folds equal the committed one-fold search's 90.7 and 84.3 (it held out subject 7),
+so the committed choice (Lite0) stands on all four folds, by 3.3 pp in the mean.
 """
 import argparse
 import json
