@@ -5,7 +5,7 @@ Chapter 4 probe showed how much one held-out subject can sway a choice (23-80 % 
 script trains each named recipe of ``params/02_cnn_action_recognition.yaml`` on three of the four
 training subjects and scores the fourth, once per subject, on dense skeleton images (the search's
 row), and prints one JSON line per fit and a mean per recipe. To be folded into
-``signal_images.recipe_search`` (a ``folds`` argument, as ``fusion_gcn.subject_folds``) when
+``signal_images.recipe_search`` (a ``folds`` argument) when
 notebook 02 is next regenerated.
 
     python scripts/probe_signal_recipe.py "Lite2 ImageNet, 64 px, 40 epochs" [--folds 4] [--threads 1]
@@ -25,8 +25,10 @@ import time
 import numpy as np
 import torch
 
+from thesis_lib.config import results_dir
 from thesis_lib.data import registry
 from thesis_lib.experiments import signal_images as si
+from thesis_lib.experiments.fusion_gcn import subject_folds
 from thesis_lib.params import load_parts
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -51,23 +53,23 @@ utd = si.prepare(registry.open_dataset("utd_mhad", None, require_real=True), "cr
                  per_class=p["utd_per_class"])
 spec = next(r for r in si.select_rows("3.4", [args.row]))
 samples, prereduced = si.row_samples(utd.records, spec)
-subjects = np.unique(utd.groups[utd.train])[: args.folds]
-g = utd.groups[utd.train]
+folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
 with tempfile.TemporaryDirectory() as logs:
     for name in args.recipes:
         recipe = known[name]
         images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
-                                 cache_root="results/default/cache/representations", prereduced=prereduced)
+                                 cache_root=results_dir("default") / "cache" / "representations",
+                                 prereduced=prereduced)
         run_cfg = recipe.config(cfg)
         scores = []
-        for s in subjects:
-            fit, val = np.sort(utd.train[g != s]), np.sort(utd.train[g == s])
+        for fit, val in folds:
+            s = int(np.unique(utd.groups[val])[0])
             t0 = time.perf_counter()
             res = si.run_row(f"probe {name} s{s}", images, utd.labels, fit, [], val, run_cfg, seeds=[p["seed"]],
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
                              class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
-            print(json.dumps({"recipe": name, "held_out_subject": int(s), "fit": len(fit), "val": len(val),
+            print(json.dumps({"recipe": name, "held_out_subject": s, "fit": len(fit), "val": len(val),
                               "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
                   flush=True)
         print(json.dumps({"recipe": name, "row": args.row, "folds": len(scores),
