@@ -18,12 +18,14 @@ The subject-7 folds equal the committed one-fold search's 90.7 and 84.3 (it held
 so the committed choice (Lite0) stands on all four folds, by 3.3 pp in the mean.
 """
 import argparse
+import dataclasses
 import json
 import tempfile
 import time
 
 import numpy as np
 import torch
+import yaml
 
 from thesis_lib.config import results_dir
 from thesis_lib.data import registry
@@ -34,8 +36,13 @@ from thesis_lib.params import load_parts
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("recipes", nargs="+", help="recipe names from the base parameters' `recipes`")
 ap.add_argument("--folds", type=int, default=None, help="held-out training subjects (default: all)")
+ap.add_argument("--subjects", type=int, nargs="+", default=None,
+                help="only the folds that hold out these training subjects (e.g. 7: the committed search's fold)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 ap.add_argument("--row", default="Ours (Dense, Skeleton)", help="Table 3.4 row (default: the search's)")
+ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                help="override one TrainConfig field of every named recipe (YAML value, e.g. lr=0.003, "
+                     "recalibrate_bn=false, gradient_clip_val=null); repeatable: a recipe-field ablation")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
 
@@ -44,6 +51,12 @@ known = {r["name"]: si.Recipe.from_params(r) for r in p["recipes"]}
 missing = [n for n in args.recipes if n not in known]
 if missing:
     raise SystemExit(f"unknown recipe(s) {missing}; the parameters name {list(known)}")
+overrides = {}
+for item in args.set:
+    key, sep, value = item.partition("=")
+    if not sep or key not in {f.name for f in dataclasses.fields(si.TrainConfig)}:
+        raise SystemExit(f"--set {item!r}: expected FIELD=VALUE with FIELD a TrainConfig field")
+    overrides[key] = yaml.safe_load(value)
 common = dict(optimizer=p["optimizer"], lr=p["lr"], lr_step_epochs=p["lr_step_epochs"], batch_size=p["batch_size"],
               accelerator="cpu", devices=1, num_workers=0, weights_path=p["weights_path"], seed=p["seed"],
               recalibrate_bn=p["recalibrate_bn"], schedule=p["schedule"], weight_decay=p["weight_decay"],
@@ -54,13 +67,17 @@ utd = si.prepare(registry.open_dataset("utd_mhad", None, require_real=True), "cr
 spec = next(r for r in si.select_rows("3.4", [args.row]))
 samples, prereduced = si.row_samples(utd.records, spec)
 folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
+if args.subjects:
+    folds = [(fit, val) for fit, val in folds if int(np.unique(utd.groups[val])[0]) in args.subjects]
+    if not folds:
+        raise SystemExit(f"--subjects {args.subjects}: no such held-out training subject")
 with tempfile.TemporaryDirectory() as logs:
     for name in args.recipes:
         recipe = known[name]
         images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
                                  cache_root=results_dir("default") / "cache" / "representations",
                                  prereduced=prereduced)
-        run_cfg = recipe.config(cfg)
+        run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
         scores = []
         for fit, val in folds:
             s = int(np.unique(utd.groups[val])[0])
@@ -69,9 +86,9 @@ with tempfile.TemporaryDirectory() as logs:
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
                              class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
-            print(json.dumps({"recipe": name, "held_out_subject": s, "fit": len(fit), "val": len(val),
+            print(json.dumps({"recipe": name, "set": overrides, "held_out_subject": s, "fit": len(fit), "val": len(val),
                               "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
                   flush=True)
-        print(json.dumps({"recipe": name, "row": args.row, "folds": len(scores),
+        print(json.dumps({"recipe": name, "set": overrides, "row": args.row, "folds": len(scores),
                           "mean": round(float(np.mean(scores)), 1), "std": round(float(np.std(scores)), 1),
                           "threads": args.threads}), flush=True)

@@ -1,0 +1,79 @@
+"""Chapter 5 recipe probe on held-out *auxiliary* classes (the evaluation classes stay unseen).
+
+Notebook 04's recipe search (part ``search``) trains on 15 of Table 5.3's auxiliary actions 1-23
+and scores one-shot accuracy on the other 8, on skeleton images. This script runs the same
+``one_shot.recipe_search`` for other modalities and for fewer training classes (``--val-classes
+16``: 7 train, the regime of Table 5.3's small auxiliary sets), with any recipe of the base
+parameters or one given inline, and prints one JSON line per recipe (mean over the held-out
+draws, each draw's accuracy, seconds).
+
+    python scripts/probe_one_shot_recipe.py --recipe '{name: lite0 lr1e-4, trunk: efficientnet_lite0,
+        weights_path: imagenet, image_size: 64, epochs: 20, lr: 0.0001}' --modality inertial --val-classes 16
+
+Validation only: the recipe it points to still has to be put to notebook 04's search, whose table
+the default's training parts carry (a test checks them against it).
+"""
+import argparse
+import dataclasses
+import json
+import time
+
+import torch
+import yaml
+
+from thesis_lib.data import registry
+from thesis_lib.experiments import one_shot as dml
+from thesis_lib.params import load_parts
+from thesis_lib.training.metric_learning import MetricLearningConfig
+
+ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+ap.add_argument("--recipe", action="append", default=[], metavar="NAME|YAML",
+                help="a recipe name of params/04_one_shot_dml.yaml's `recipes`, or an inline YAML mapping with "
+                     "name, trunk, weights_path, image_size, epochs and any MetricLearningConfig field; repeatable")
+ap.add_argument("--modality", default="skeleton", choices=["skeleton", "inertial", "fused"],
+                help="images of the probe (default: skeleton, the notebook's search)")
+ap.add_argument("--val-classes", type=int, default=None,
+                help="auxiliary actions held out per draw, of actions 1-23 (default: the parameters' 8)")
+ap.add_argument("--draws", type=int, nargs="+", default=None, help="held-out draws (default: the parameters')")
+ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
+args = ap.parse_args()
+torch.set_num_threads(args.threads)
+
+p = load_parts("04_one_shot_dml", "default")["search"]
+named = {r["name"]: r for r in p["recipes"]}
+recipes = []
+for item in args.recipe or [r["name"] for r in p["recipes"]]:
+    entry = named.get(item)
+    if entry is None:
+        entry = yaml.safe_load(item)
+        if not isinstance(entry, dict) or "name" not in entry:
+            raise SystemExit(f"--recipe {item!r}: neither a recipe of the parameters ({list(named)}) "
+                             "nor a YAML mapping with a name")
+        unknown = set(entry) - {"name", "trunk", "weights_path", "image_size", "epochs"} - {
+            f.name for f in dataclasses.fields(MetricLearningConfig)}
+        if unknown:
+            raise SystemExit(f"--recipe {entry['name']!r}: unknown field(s) {sorted(unknown)}")
+    recipes.append(dml.Recipe.from_params(entry))
+
+# the notebook's base settings (its setup cell), from the parameters
+trunk, weights, normalize = dml.trunk_from(p["trunk"], p["weights_path"])
+config = MetricLearningConfig(trunk=trunk, weights_path=weights, normalize=normalize, optimizer=p["optimizer"],
+                              lr=p["lr"], schedule=p["schedule"], max_epochs=p["epochs"], batch_size=p["batch_size"],
+                              m_per_class=p["m_per_class"], selection=p["selection"],
+                              recalibrate_bn=p["recalibrate_bn"], num_workers=0, accelerator="cpu", devices=1,
+                              seed=p["seed"])
+settings = dml.RunSettings(config, image_size=p["image_size"], val_classes=p["val_classes"], keep_embeddings=False,
+                           fused_scaling=p["fused_scaling"])
+utd = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
+spec = dataclasses.replace(dml.search_spec(), modality=args.modality)
+val_classes = args.val_classes or p["search_val_classes"]
+draws = args.draws or p["search_draws"]
+bank = dml.ImageBank(utd)
+for recipe in recipes:
+    t0 = time.perf_counter()
+    res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank)[0]
+    print(json.dumps({"recipe": recipe.name, "modality": args.modality, "train_classes": 23 - val_classes,
+                      "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
+                      "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
+                      "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
+                      "threads": args.threads}), flush=True)
