@@ -12,6 +12,17 @@ draws, each draw's accuracy, seconds).
 
 Validation only: the recipe it points to still has to be put to notebook 04's search, whose table
 the default's training parts carry (a test checks them against it).
+
+Measured at 4cb8e47 on a 2-core AMD EPYC (one thread each, two side by side; mean over held-out
+draws 0 / 1 / 2, one-shot accuracy %):
+- inertial images, 15 train / 8 held out (chance 12.5): ResNet-18 random 20 ep at 32 px 53.5 +- 11.1
+  (65.6 / 50.8 / 44.0, 475 s), at 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7, 563 s): 64 px ahead on every
+  draw (+1.2 / +6.9 / +13.7); Lite0 ImageNet 64 px 20 ep 54.6 +- 9.4 (50.6 / 48.0 / 65.3, 516 s). The
+  50 Hz IMU has ~3x the skeleton's samples per action, which 32 px columns drop.
+- skeleton images, 7 train / 16 held out (chance 6.2, the regime of Table 5.3's small auxiliary
+  sets): ResNet-18 random 32 px 20 ep 42.8 +- 0.7 (42.3 / 43.6 / 42.4); Lite0 ImageNet 64 px 20 ep at
+  lr 1e-4 (closer to the thesis's near-frozen pretrained trunk) 37.6 +- 2.4 (40.3 / 36.0 / 36.6):
+  a gentler fine-tune of ImageNet features does not rescue the small auxiliary sets here.
 """
 import argparse
 import dataclasses

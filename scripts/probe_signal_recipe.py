@@ -16,6 +16,20 @@ Lite0 ImageNet 64 px 40 epochs 86.0 / 84.3 / 83.3 / 90.7, mean 86.1 +- 2.9 (~4 m
 Lite2 ImageNet 64 px 40 epochs 81.3 / 81.5 / 84.3 / 84.3, mean 82.8 +- 1.4 (~5 min per fold).
 The subject-7 folds equal the committed one-fold search's 90.7 and 84.3 (it held out subject 7),
 so the committed choice (Lite0) stands on all four folds, by 3.3 pp in the mean.
+
+Recipe-field ablations of Lite0 ImageNet 64 px 40 epochs (``--set``), measured at 4cb8e47 on a
+second machine (2-core AMD EPYC, one thread each; folds 1 / 3 / 5 / 7). The unchanged recipe gives
+other digits there (90.7 / 78.7 / 80.6 / 88.9, mean 84.7 +- 5.2, against 86.0 / 84.3 / 83.3 / 90.7
+above), so each field is compared with that machine's own baseline, fold by fold:
+- ``recalibrate_bn=false``: 89.7 / 79.6 / 78.7 / 93.5, mean 85.4 +- 6.4 (paired -1.0 / +0.9 / -1.9 /
+  +4.6): a tie; at 40 epochs of a pretrained trunk the running statistics have caught up.
+- ``gradient_clip_val=null`` (the thesis's clipping at 0.5 off): 82.2 / 78.7 / 77.8 / 73.1, mean
+  78.0 +- 3.2 (paired -8.5 / 0.0 / -2.8 / -15.8): the clipping matters.
+- ``lr=0.003`` (peak of the one-cycle schedule, 3x): 90.7 / 83.3 / 83.3 / 88.9, mean 86.6 +- 3.3
+  (paired 0.0 / +4.6 / +2.7 / 0.0): never worse, +1.8 in the mean, within two standard errors of
+  the paired differences (2.3): the next candidate for the search.
+- ``lr=0.006``: 92.5 / 84.3 / 81.5 / 78.7, mean 84.2 +- 5.2 (paired +1.8 / +5.6 / +0.9 / -10.2):
+  past the optimum, one fold collapses.
 """
 import argparse
 import dataclasses
