@@ -30,6 +30,12 @@ above), so each field is compared with that machine's own baseline, fold by fold
   the paired differences (2.3): the next candidate for the search.
 - ``lr=0.006``: 92.5 / 84.3 / 81.5 / 78.7, mean 84.2 +- 5.2 (paired +1.8 / +5.6 / +0.9 / -10.2):
   past the optimum, one fold collapses.
+- ``lr=0.003 weight_decay=0.05``: 87.9 / 88.9 / 84.3 / 96.3, mean 89.3 +- 4.4 (paired -2.8 / +10.2 /
+  +3.7 / +7.4; +4.6, inside 2 SE = 5.5).
+- Lite2 ImageNet 64 px 40 epochs at ``lr=0.003``: 92.5 / 88.0 / 86.1 / 90.7, mean 89.3 +- 2.5
+  (paired with the Lite0 baseline +1.8 / +9.3 / +5.5 / +1.8: ahead on every fold, +4.6, beyond
+  2 SE = 3.6; ~5 min per fold). At lr 1e-3 Lite2 lost to Lite0; at 3e-3 it is the best recipe
+  measured so far, and the candidate for notebook 02's next search.
 """
 import argparse
 import dataclasses
