@@ -56,13 +56,18 @@ cache_dir: null                # null: the representation cache goes under the r
 threads: null                  # torch CPU threads; null: torch's default (2 here)
 # Candidate recipes, each trained on 3 of the 4 training subjects and scored on the 4th (dense
 # skeleton); the best trains Table 3.4 and BasicMotions. Fields: name, image_size, epochs, and any
-# TrainConfig field. The previous search (20 epochs only) chose Lite0 over Lite2 (81.5 vs 75.9 %),
-# but a one-cycle run's accuracy still rises steeply at its 20th epoch (a 40-epoch Lite2 run measured
-# 80 % at epoch 20 and 92 % at 32 on the test split, issue 9), so the longer runs are candidates too.
+# TrainConfig field. An earlier search (20 epochs only) chose Lite0 over Lite2 (81.5 vs 75.9 %), but
+# a one-cycle run's accuracy still rises steeply at its 20th epoch, so the 40-epoch runs are
+# candidates too. The last two come from recipe-field ablations over all four training subjects
+# (scripts/probe_signal_recipe.py, its docstring): a 3x higher peak rate (3e-3) lifted Lite2 from
+# the worst to the best recipe, and Lite0 with it plus weight decay 0.05 tied that Lite2 (385 of 431
+# held-out samples each, against 365 for Lite0 at the defaults), so both are candidates here.
 recipes:                       # the candidates below; []: the fixed recipe above
   - {name: "Lite0 ImageNet, 64 px, 20 epochs", image_size: 64, epochs: 20, arch: efficientnet_lite0, weights_path: imagenet}
   - {name: "Lite0 ImageNet, 64 px, 40 epochs", image_size: 64, epochs: 40, arch: efficientnet_lite0, weights_path: imagenet}
   - {name: "Lite2 ImageNet, 64 px, 40 epochs", image_size: 64, epochs: 40, arch: efficientnet_lite2, weights_path: imagenet}
+  - {name: "Lite0 ImageNet, 64 px, 40 epochs, lr 3e-3, wd 0.05", image_size: 64, epochs: 40, arch: efficientnet_lite0, weights_path: imagenet, lr: 0.003, weight_decay: 0.05}
+  - {name: "Lite2 ImageNet, 64 px, 40 epochs, lr 3e-3", image_size: 64, epochs: 40, arch: efficientnet_lite2, weights_path: imagenet, lr: 0.003}
 basic_motions: true            # the BasicMotions table (not in the thesis)
 basic_motions_seeds: [0, 1, 2] # its seeds
 basic_motions_baselines: ["1NN-ED", "1NN-DTW", "ROCKET"]  # computed here with aeon on the same split

@@ -2,8 +2,8 @@
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the three training parts carry
-# its choice (ImageNet Lite0, 64 px, 40 epochs; per-modality scaling of the fused rows), which a test
-# checks against the committed search tables. `regenerate --only 02.fused` reruns one part. One
+# its choice (ImageNet Lite0, 64 px, 40 epochs, peak lr 3e-3, weight decay 0.05; per-modality
+# scaling of the fused rows), which a test checks against the committed search tables. `regenerate --only 02.fused` reruns one part. One
 # thread each, so that two parts can run side by side on the 2 cores.
 profile: default
 parts:
@@ -14,6 +14,8 @@ parts:
     arch: efficientnet_lite0
     weights_path: imagenet
     epochs: 40
+    lr: 0.003
+    weight_decay: 0.05
     image_size: {sparse: 64, dense: 64}
     fused_scaling: per_modality
     fused_ablation_seeds: []
