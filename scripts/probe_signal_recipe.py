@@ -4,11 +4,14 @@ The committed recipe search (notebook 02, part ``search``) holds out one trainin
 Chapter 4 probe showed how much one held-out subject can sway a choice (23-80 % across folds). This
 script trains each named recipe of ``params/02_cnn_action_recognition.yaml`` on three of the four
 training subjects and scores the fourth, once per subject, on dense skeleton images (the search's
-row), and prints one JSON line per fit and a mean per recipe. To be folded into
-``signal_images.recipe_search`` (a ``folds`` argument) when
-notebook 02 is next regenerated.
+row, or another with ``--row``, at the recipe's image size or ``--image-size``), and prints one JSON
+line per fit and a mean per recipe. Still to be folded into ``signal_images.recipe_search`` (a
+``folds`` argument): notebook 02 was regenerated at 4011255 with the one-fold search, whose choice
+the four-fold numbers below support (a tie with the runner-up, both well ahead of the previous one).
 
     python scripts/probe_signal_recipe.py "Lite2 ImageNet, 64 px, 40 epochs" [--folds 4] [--threads 1]
+    python scripts/probe_signal_recipe.py "Lite0 ImageNet, 64 px, 40 epochs, lr 3e-3, wd 0.05" \
+        --row "Ours (Sparse, Skeleton)" --image-size 128
 
 Measured on main at abbf228 (the default parameters, dense skeleton, one thread each, two side by
 side; validation accuracy % with training subject 1 / 3 / 5 / 7 held out):
@@ -36,6 +39,18 @@ above), so each field is compared with that machine's own baseline, fold by fold
   (paired with the Lite0 baseline +1.8 / +9.3 / +5.5 / +1.8: ahead on every fold, +4.6, beyond
   2 SE = 3.6; ~5 min per fold). At lr 1e-3 Lite2 lost to Lite0; at 3e-3 it is the best recipe
   measured so far, and the candidate for notebook 02's next search.
+
+Image resolution (``--image-size``), measured at 4011255 on the second machine with the recipe
+notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one thread each, folds
+1 / 3 / 5 / 7:
+- ``--row "Ours (Sparse, Skeleton)"``: 64 px 86.9 / 82.4 / 73.1 / 74.1, mean 79.1 +- 5.8; 128 px
+  91.6 / 89.8 / 86.1 / 82.4, mean 87.5 +- 3.5 (paired +4.7 / +7.4 / +13.0 / +8.3: ahead on every
+  fold, +8.4, beyond 2 SE = 3.5), at 3.1x the time (~740 s per fold against ~240). A sparse image
+  draws one line per signal, and at 64 px the 60 skeleton lines share 64 pixel rows: the likely
+  source of the sparse skeleton rows' 8.4-8.5 pp gap on the test split (the thesis used 224 px),
+  to be confirmed there by a sparse image size in notebook 02's search.
+- ``--row "Ours (Dense, Inertial)" --subjects 1 3``: 64 px 73.8 / 69.4; 128 px DENSE_IMU_128: a dense
+  image already holds one row per signal, so resolution is not what the dense inertial gap is about.
 """
 import argparse
 import dataclasses
@@ -60,6 +75,8 @@ ap.add_argument("--subjects", type=int, nargs="+", default=None,
                 help="only the folds that hold out these training subjects (e.g. 7: the committed search's fold)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 ap.add_argument("--row", default="Ours (Dense, Skeleton)", help="Table 3.4 row (default: the search's)")
+ap.add_argument("--image-size", type=int, default=None,
+                help="image side in px instead of each recipe's own (a resolution ablation)")
 ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one TrainConfig field of every named recipe (YAML value, e.g. lr=0.003, "
                      "recalibrate_bn=false, gradient_clip_val=null); repeatable: a recipe-field ablation")
@@ -94,6 +111,8 @@ if args.subjects:
 with tempfile.TemporaryDirectory() as logs:
     for name in args.recipes:
         recipe = known[name]
+        if args.image_size:
+            recipe = dataclasses.replace(recipe, image_size=args.image_size)
         images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
                                  cache_root=results_dir("default") / "cache" / "representations",
                                  prereduced=prereduced)
@@ -106,9 +125,10 @@ with tempfile.TemporaryDirectory() as logs:
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
                              class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
-            print(json.dumps({"recipe": name, "set": overrides, "held_out_subject": s, "fit": len(fit), "val": len(val),
+            print(json.dumps({"recipe": name, "set": overrides, "image_size": recipe.image_size, "held_out_subject": s, "fit": len(fit), "val": len(val),
                               "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
                   flush=True)
-        print(json.dumps({"recipe": name, "set": overrides, "row": args.row, "folds": len(scores),
+        print(json.dumps({"recipe": name, "set": overrides, "image_size": recipe.image_size, "row": args.row,
+                          "folds": len(scores),
                           "mean": round(float(np.mean(scores)), 1), "std": round(float(np.std(scores)), 1),
                           "threads": args.threads}), flush=True)
