@@ -49,8 +49,9 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   draws one line per signal, and at 64 px the 60 skeleton lines share 64 pixel rows: the likely
   source of the sparse skeleton rows' 8.4-8.5 pp gap on the test split (the thesis used 224 px),
   to be confirmed there by a sparse image size in notebook 02's search.
-- ``--row "Ours (Dense, Inertial)" --subjects 1 3``: 64 px 73.8 / 69.4; 128 px DENSE_IMU_128: a dense
-  image already holds one row per signal, so resolution is not what the dense inertial gap is about.
+- ``--row "Ours (Dense, Inertial)" --subjects 1 3`` (two folds, for time): 64 px 73.8 / 69.4; 128 px
+  70.1 / 79.6 (paired -3.7 / +10.2): inconclusive; the four folds are needed before the dense
+  inertial rows' gap (4.9 pp) can be put on resolution.
 """
 import argparse
 import dataclasses
