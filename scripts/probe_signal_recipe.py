@@ -37,8 +37,8 @@ above), so each field is compared with that machine's own baseline, fold by fold
   +3.7 / +7.4; +4.6, inside 2 SE = 5.5).
 - Lite2 ImageNet 64 px 40 epochs at ``lr=0.003``: 92.5 / 88.0 / 86.1 / 90.7, mean 89.3 +- 2.5
   (paired with the Lite0 baseline +1.8 / +9.3 / +5.5 / +1.8: ahead on every fold, +4.6, beyond
-  2 SE = 3.6; ~5 min per fold). At lr 1e-3 Lite2 lost to Lite0; at 3e-3 it is the best recipe
-  measured so far, and the candidate for notebook 02's next search.
+  2 SE = 3.6; ~5 min per fold). At lr 1e-3 Lite2 lost to Lite0. This and the previous line became
+  the two new candidates of notebook 02's search (regenerated at 4011255), which chose the Lite0 one.
 
 Image resolution (``--image-size``), measured at 4011255 on the second machine with the recipe
 notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one thread each, folds
@@ -112,12 +112,13 @@ if args.subjects:
 with tempfile.TemporaryDirectory() as logs:
     for name in args.recipes:
         recipe = known[name]
-        if args.image_size:
+        if args.image_size is not None:
             recipe = dataclasses.replace(recipe, image_size=args.image_size)
         images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
                                  cache_root=results_dir("default") / "cache" / "representations",
                                  prereduced=prereduced)
         run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
+        tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size}  # every line names its run
         scores = []
         for fit, val in folds:
             s = int(np.unique(utd.groups[val])[0])
@@ -126,10 +127,9 @@ with tempfile.TemporaryDirectory() as logs:
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
                              class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
-            print(json.dumps({"recipe": name, "set": overrides, "image_size": recipe.image_size, "held_out_subject": s, "fit": len(fit), "val": len(val),
+            print(json.dumps({**tag, "held_out_subject": s, "fit": len(fit), "val": len(val),
                               "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
                   flush=True)
-        print(json.dumps({"recipe": name, "set": overrides, "image_size": recipe.image_size, "row": args.row,
-                          "folds": len(scores),
+        print(json.dumps({**tag, "row": args.row, "folds": len(scores),
                           "mean": round(float(np.mean(scores)), 1), "std": round(float(np.std(scores)), 1),
                           "threads": args.threads}), flush=True)

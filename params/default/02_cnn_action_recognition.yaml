@@ -3,8 +3,9 @@
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the three training parts carry
 # its choice (ImageNet Lite0, 64 px, 40 epochs, peak lr 3e-3, weight decay 0.05; per-modality
-# scaling of the fused rows), which a test checks against the committed search tables. `regenerate --only 02.fused` reruns one part. One
-# thread each, so that two parts can run side by side on the 2 cores.
+# scaling of the fused rows), which a test checks against the committed search tables.
+# `regenerate --only 02.fused` reruns one part. One thread each, so that two parts can run side by
+# side on the 2 cores.
 profile: default
 parts:
   search: {rows: [], threads: 1}   # recipe search + fused-scaling ablation + BasicMotions, ~30 min
