@@ -1,5 +1,5 @@
 # Notebook 05 (staged; Chapter 6, Tables 6.1-6.6): every parameter with its default, i.e. the
-# `default` profile (CPU, ~1.5 h on one idle core, in two parts of < 1 h; see the notebook intro for the
+# `default` profile (CPU, ~2 h 20 min on one idle core, in four parts of < 1 h; see the notebook intro for the
 # measured estimate): every row of Tables 6.1-6.5 on the PKU-MMD cross-view protocol over the
 # videos present (142 train / 70 test), one seed, final epoch. Deviations from the thesis, for the
 # CPU budget: no COCO-pretrained DETR-R50 (not obtainable here): ImageNet EfficientNet-Lite0 up to
@@ -18,6 +18,7 @@ require_real: false            # there is no synthetic stand-in: pku_mmd/ is rea
 part: null                     # the runner sets it from `parts` (default profile: two parts of < 1 h)
 protocol: cross_view           # the thesis's split: train on views L and R, test on M
 tables: ["6.1", "6.2", "6.3", "6.4", "6.5"]  # 6.6's rows repeat 6.3 pva and 6.4 2×pa both
+rows: null                     # null: every row of `tables`; "headline": 6.3 pva and 6.4 2×pa both only; "ablation": the others
 max_train_videos: null         # null: every training video present (142 of 717 for cross-view)
 max_test_videos: null          # null: every test video present (70 of 359)
 val_fraction: 0.2              # recordings held out of training for the probes (not used by the table rows)
@@ -42,7 +43,7 @@ probe_variants:                # compared in the part tables-6-1-6-2 (params/def
   - {name: "two-stage DETR (queries from encoder proposals)", two_stage: true, dn_groups: 0}
 probe_epochs: 12               # ~5 min per variant on one core
 epochs: 6                      # ablation rows; the thesis: 2000
-headline_epochs: 24            # 6.3 pva and 6.4 2×pa both (Table 6.6's rows)
+headline_epochs: 48            # 6.3 pva and 6.4 2×pa both (Table 6.6's rows); each a part of its own in params/default
 crops_per_video: 4             # random crops per training video and epoch
 window: 256                    # columns per crop and per inference window; null: whole videos
 batch_size: 8                  # crops per step

@@ -1,5 +1,7 @@
 """Every chapter notebook runs end to end in the smoke profile, and source notebooks carry no outputs."""
 
+import json
+
 import nbformat
 import pytest
 
@@ -17,6 +19,16 @@ def test_source_notebook_has_no_outputs_and_a_parameters_cell(nb):
     assert len(tagged) == 1, f"{nb.name}: expected one cell tagged 'parameters'"
     for name in ("profile", "data_root", "results_base", "seed"):
         assert f"{name} =" in tagged[0].source, f"{nb.name}: parameters cell lacks {name}"
+
+
+@pytest.mark.parametrize("nb", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_source_notebook_cells_have_unique_ids(nb):
+    # nbformat 4.5 cells need an id: without one every read warns MissingIDFieldWarning and
+    # papermill's executed copy gets fresh random ids, so outputs do not diff cell by cell
+    cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
+    ids = [c.get("id") for c in cells]
+    assert None not in ids, f"{nb.name}: cell {ids.index(None)} has no id"
+    assert len(set(ids)) == len(ids), f"{nb.name}: duplicate cell ids"
 
 
 @pytest.mark.notebook

@@ -89,13 +89,18 @@ def test_parts_are_refused_for_a_notebook_without_a_part_parameter(params_dir):
         P.load_parts("06_simitate", "smoke")
 
 
-def test_the_default_chapter_6_run_is_two_parts_that_cover_its_tables():
+def test_the_default_chapter_6_run_is_four_parts_that_cover_its_rows():
     parts = P.load_parts("05_detr_segmentation", "default")
-    assert list(parts) == ["tables-6-1-6-2", "tables-6-3-6-5"]
+    assert list(parts) == ["tables-6-1-6-2", "tables-6-3-6-5", "headline-pva", "headline-2pa-both"]
     assert all(p["part"] == name and p["profile"] == "default" for name, p in parts.items())
-    tables = [t for p in parts.values() for t in p["tables"]]
-    assert sorted(tables) == sorted(P.load_params("05_detr_segmentation", "default")["tables"])  # each once
-    assert [p["framewise"] for p in parts.values()] == [False, True]  # the baseline row runs once
+    from thesis_lib.experiments.segmentation import rows_of
+
+    def trained(p):
+        return [(s.table, s.row, s.prefix) for s in rows_of(p["tables"], p["rows"])]
+    rows = [r for p in parts.values() for r in trained(p)]
+    every = trained({"tables": P.load_params("05_detr_segmentation", "default")["tables"], "rows": None})
+    assert sorted(rows) == sorted(every)  # every row of every table, each once
+    assert [p["framewise"] for p in parts.values()] == [False, False, True, False]  # the baseline row runs once
     assert P.load_parts("05_detr_segmentation", "smoke") == {}  # smoke: one run
     assert "parts" not in P.load_params("05_detr_segmentation", "default")  # the runner's key, not a parameter
 

@@ -102,11 +102,12 @@ def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_pat
     assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
 
 
-def test_the_default_chapter_6_run_is_two_jobs_with_their_own_records(tmp_path):
+def test_the_default_chapter_6_run_is_four_jobs_with_their_own_records(tmp_path):
     nb = rg.NOTEBOOK_DIR / "05_detr_segmentation.ipynb"
     jobs = rg.jobs_for(nb, "default", tmp_path)
-    assert [j.name for j in jobs] == ["05_detr_segmentation.tables-6-1-6-2", "05_detr_segmentation.tables-6-3-6-5"]
-    assert len({j.state for j in jobs}) == 2 and all(j.params["part"] for j in jobs)
+    assert [j.name for j in jobs] == ["05_detr_segmentation.tables-6-1-6-2", "05_detr_segmentation.tables-6-3-6-5",
+                                      "05_detr_segmentation.headline-pva", "05_detr_segmentation.headline-2pa-both"]
+    assert len({j.state for j in jobs}) == 4 and all(j.params["part"] for j in jobs)
     assert [j.name for j in rg.select(jobs, ["05.tables-6-3-6-5"])] == ["05_detr_segmentation.tables-6-3-6-5"]
     assert rg.select(jobs, ["05"]) == jobs
     with pytest.raises(SystemExit, match="unknown part"):
@@ -217,7 +218,7 @@ def test_fingerprint_follows_parameter_values_per_part_and_not_where_the_noteboo
     jobs = rg.jobs_for(rg.NOTEBOOK_DIR / "05_detr_segmentation.ipynb", "default", results)
     for job in jobs:
         (results / "manifest" / f"{job.name}.json").write_text(json.dumps({"modules": ["thesis_lib/config.py"]}))
-    a, b = jobs
+    a, b, *_ = jobs
 
     def fp(job):
         return rg.fingerprint(job, "default", results, None)

@@ -254,6 +254,7 @@ class DetrSegmentation(NotebookParams):
 
     protocol: Literal["cross_view", "cross_subject"]  # the thesis: cross-view
     tables: list[str]  # the Chapter-6 tables to run ("6.1" .. "6.5"; 6.6 follows from 6.3/6.4)
+    rows: Literal["headline", "ablation"] | None  # of those tables: the headline rows, the others, or all (None)
     max_train_videos: int | None  # the first n training videos of the protocol (None: all present)
     max_test_videos: int | None
     val_fraction: float  # recordings carved from the training videos for the validation probes

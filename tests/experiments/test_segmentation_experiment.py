@@ -111,6 +111,16 @@ def test_headline_rows_train_longer():
     assert st.for_spec(seg.TABLE_ROWS["6.3"][0]).train.epochs == 3
 
 
+def test_rows_of_splits_a_table_into_its_headline_and_ablation_rows():
+    every = seg.rows_of(["6.3", "6.4"])
+    head, rest = seg.rows_of(["6.3", "6.4"], "headline"), seg.rows_of(["6.3", "6.4"], "ablation")
+    assert [(s.table, s.row) for s in head] == list(seg.HEADLINE)
+    assert len(head) + len(rest) == len(every) and not set(head) & set(rest)
+    assert seg.rows_of(["6.1"], "headline") == []  # no headline row there
+    with pytest.raises(ValueError, match="rows must be"):
+        seg.rows_of(["6.3"], "best")
+
+
 def test_notebook_parameters_cell_matches_its_schema():
     book = nbformat.read(str(NOTEBOOK), as_version=4)
     code = [c for c in book.cells if c.cell_type == "code"]
@@ -136,4 +146,4 @@ def test_default_model_is_the_committed_probe_winner(committed_table):
     best = variants[max(rows, key=lambda r: float(r["mAP_video"]))["variant"]]
     for name, p in parts.items():
         assert (p["two_stage"], p["dn_groups"]) == (best.get("two_stage", False), best.get("dn_groups", 0)), name
-    assert parts["tables-6-3-6-5"]["probe_variants"] == []  # the probe runs once
+    assert [n for n, p in parts.items() if p["probe_variants"]] == ["tables-6-1-6-2"]  # the probe runs once

@@ -118,6 +118,60 @@ def validation_split(videos: Sequence[Video], fraction: float, seed: int) -> tup
     return fit, val
 
 
+# --------------------------------------------------------------------------- who moves in an instance
+
+def _motion(x: np.ndarray, present: np.ndarray) -> float:
+    """Summed frame-to-frame joint displacement of one person (``T x V x 3``), over pairs of frames
+    where the person is present in both (a skeleton appearing from zeros is not motion)."""
+    both = present[1:] & present[:-1]
+    if not both.any():
+        return 0.0
+    step = np.linalg.norm(np.diff(x, axis=0), axis=-1).sum(axis=-1)  # T-1
+    return float(step[both].sum())
+
+
+def instance_persons(video: Video, sample: Sample, min_present: float = 0.5) -> list[dict]:
+    """Per action instance of ``video``: its label, whether a second skeleton is present in at least
+    ``min_present`` of its frames, and whether that second skeleton moves more than the first.
+
+    The single-skeleton images of Tables 6.1-6.3 and 6.5 draw the first skeleton only
+    (:func:`thesis_lib.representations.segmentation.render`), so an instance whose second
+    skeleton moves more shows the less active person."""
+    x = np.asarray(sample.data)  # M T V 3
+    present = np.any(x != 0, axis=(2, 3))  # M T
+    t = x.shape[1]
+    out = []
+    for lab, s, e in zip(video.labels.label, video.labels.start, video.labels.end):
+        a, b = max(int(s), 0), min(int(e) + 1, t)  # inclusive end frame
+        second = x.shape[0] > 1 and b > a and present[1, a:b].mean() >= min_present
+        moves_more = bool(second and _motion(x[1, a:b], present[1, a:b]) > _motion(x[0, a:b], present[0, a:b]))
+        out.append({"label": int(lab), "second_present": bool(second), "second_moves_more": moves_more})
+    return out
+
+
+PERSON_HEADER = ("part", "label", "class", "instances", "second skeleton present", "second moves more")
+
+
+def person_statistics(protocol: VideoProtocol, samples: Mapping[str, Sample], class_names: Sequence[str] = (),
+                      min_present: float = 0.5) -> list[list]:
+    """Rows of :data:`PERSON_HEADER`: per part (train, test) and class present, the instances, those
+    with a second skeleton in at least ``min_present`` of their frames, and those among them whose
+    second skeleton moves more (:func:`instance_persons`), then one ``all classes`` row per part.
+    Labels are one-based, as in the label files."""
+    rows = []
+    for part, videos in (("train", protocol.train), ("test", protocol.test)):
+        per = [r for v in videos for r in instance_persons(v, samples[v.name], min_present)]
+        labels = np.array([r["label"] for r in per], dtype=int)
+        second = np.array([r["second_present"] for r in per], dtype=bool)
+        more = np.array([r["second_moves_more"] for r in per], dtype=bool)
+        for lab in np.unique(labels):
+            m = labels == lab
+            name = class_names[lab] if lab < len(class_names) else ""
+            rows.append([part, int(lab) + 1, name, int(m.sum()), int(second[m].sum()), int(more[m].sum())])
+        rows.append([part, "", "all classes", len(per), int(second.sum()), int(more.sum())])
+    return rows
+
+
 # --------------------------------------------------------------------------- the skeleton cache
 
 def _cache_file(cache_dir: Path, path: Path) -> Path:
@@ -164,5 +218,6 @@ def labels_of(videos: Sequence[Video]) -> Mapping[str, PKULabels]:
     return {v.name: v.labels for v in videos}
 
 
-__all__ = ["Video", "VideoProtocol", "skeleton_files", "subset_protocol", "validation_split", "load_skeleton",
-           "load_skeletons", "labels_of", "PROTOCOL_TITLES", "SUBSET_SUFFIX"]
+__all__ = ["Video", "VideoProtocol", "skeleton_files", "subset_protocol", "validation_split", "instance_persons",
+           "PERSON_HEADER", "person_statistics", "load_skeleton", "load_skeletons", "labels_of", "PROTOCOL_TITLES",
+           "SUBSET_SUFFIX"]

@@ -96,8 +96,19 @@ HEADLINE = (("6.3", "pva"), ("6.4", "2×pa both"))
 FRAMEWISE_ROW = "Frame-wise TCN baseline (not in the thesis)"
 
 
-def rows_of(tables: Sequence[str]) -> list[SegmentationRow]:
-    return [spec for t in tables for spec in TABLE_ROWS[t]]
+ROW_SETS = ("headline", "ablation")
+
+
+def rows_of(tables: Sequence[str], rows: str | None = None) -> list[SegmentationRow]:
+    """The specs of ``tables``; ``rows="headline"`` keeps the :data:`HEADLINE` rows only,
+    ``"ablation"`` every other one (so that a profile can give the longer headline runs a part of
+    their own), ``None`` all."""
+    if rows is not None and rows not in ROW_SETS:
+        raise ValueError(f"rows must be None or one of {ROW_SETS}, not {rows!r}")
+    specs = [spec for t in tables for spec in TABLE_ROWS[t]]
+    if rows is None:
+        return specs
+    return [s for s in specs if ((s.table, s.row) in HEADLINE) == (rows == "headline")]
 
 
 def unique_representations(specs: Sequence[SegmentationRow]) -> dict[tuple, list[SegmentationRow]]:
@@ -348,5 +359,5 @@ def timelines(videos: Sequence[VideoImage], predictions: dict[str, PKULabels], c
 
 
 __all__ = ["METRICS", "SegmentationRow", "TABLE_ROWS", "SUMMARY_6_6", "COLUMN_6_6", "HEADLINE", "FRAMEWISE_ROW",
-           "rows_of", "unique_representations", "render_video", "render_videos", "Settings", "RunResult", "score",
+           "ROW_SETS", "rows_of", "unique_representations", "render_video", "render_videos", "Settings", "RunResult", "score",
            "run_detr", "run_framewise", "run_rows", "PROBE_HEADER", "variant_probe", "cells", "RUN_HEADER", "run_rows_table", "vs_thesis", "timelines"]
