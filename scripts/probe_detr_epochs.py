@@ -19,6 +19,9 @@ epochs:
 - 6.3 pva: 14.1 / 28.7 / 34.4 / 37.6 / 41.0 (5.5 / 8.5 / 11.0 / 13.0 / 12.7).
 Both rows score higher after 48 epochs than after 24, so the default profile's headline rows train 48
 (with 27 validation videos, the dip from 36 to 48 on 2×pa both is within the curve's noise).
+Longer, measured at 7dfb7e4 (``--table 6.3 --row pva --epochs 96 --score-at 48 60 72 84 96``, beside
+two notebook parts): 41.0 / 38.9 / 39.2 / 41.8 / 42.8 after 48 / 60 / 72 / 84 / 96 epochs, a plateau
+within the noise of 27 videos, so 48 stays (the 48-epoch value repeats the first run's digit for digit).
 """
 import argparse
 import json
