@@ -49,9 +49,12 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   draws one line per signal, and at 64 px the 60 skeleton lines share 64 pixel rows: the likely
   source of the sparse skeleton rows' 8.4-8.5 pp gap on the test split (the thesis used 224 px),
   to be confirmed there by a sparse image size in notebook 02's search.
-- ``--row "Ours (Dense, Inertial)" --subjects 1 3`` (two folds, for time): 64 px 73.8 / 69.4; 128 px
-  70.1 / 79.6 (paired -3.7 / +10.2): inconclusive; the four folds are needed before the dense
-  inertial rows' gap (4.9 pp) can be put on resolution.
+- ``--row "Ours (Dense, Inertial)"`` (folds 1 / 3 at 4011255, 5 / 7 at a54c854, both on a 2-core AMD EPYC): 64 px
+  73.8 / 69.4 / 60.2 / 63.0, mean 66.6 +- 5.3; 128 px 70.1 / 79.6 / 75.9 / 75.0, mean 75.2 +- 3.4
+  (paired -3.7 / +10.2 / +15.7 / +12.0: ahead on three of four folds, +8.6, at 2 SE = 8.5), ~640 s
+  per fold against ~210. So the dense inertial rows' gap (4.9 pp on the test split) also points at
+  resolution. Both measured rows favour 128 px, so notebook 02's search should choose the image size
+  per representation, at 3x the training time of the rows that take it.
 """
 import argparse
 import dataclasses
