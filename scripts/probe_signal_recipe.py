@@ -53,8 +53,13 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   73.8 / 69.4 / 60.2 / 63.0, mean 66.6 +- 5.3; 128 px 70.1 / 79.6 / 75.9 / 75.0, mean 75.2 +- 3.4
   (paired -3.7 / +10.2 / +15.7 / +12.0: ahead on three of four folds, +8.6, at 2 SE = 8.5), ~640 s
   per fold against ~210. So the dense inertial rows' gap (4.9 pp on the test split) also points at
-  resolution. Both measured rows favour 128 px, so notebook 02's search should choose the image size
-  per representation, at 3x the training time of the rows that take it.
+  resolution.
+- Two folds each (held-out subjects 1 / 7, at 304b635, one thread each, two side by side):
+  ``--row "Ours (Sparse, Fused)"`` 64 px 66.4 / 62.0, 128 px 68.2 / 69.4 (paired +1.8 / +7.4);
+  ``--row "Ours (Sparse, Inertial)"`` 64 px 61.7 / 63.9, 128 px 69.2 / 74.1 (paired +7.5 / +10.2);
+  ~640 s per 128 px fold against ~200.
+Every row measured favours 128 px, so notebook 02's search should choose the image size per
+representation, at 3x the training time of the rows that take it.
 """
 import argparse
 import dataclasses
