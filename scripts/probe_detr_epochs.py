@@ -26,7 +26,6 @@ within the noise of 27 videos, so 48 stays (the 48-epoch value repeats the first
 import argparse
 import json
 import time
-from dataclasses import replace
 
 import torch
 
@@ -82,4 +81,4 @@ def on_epoch(epoch: int, row: dict) -> None:
                       "threads": args.threads}), flush=True)
 
 
-fit_detr(model, fit, replace(cfg), weights=weights, on_epoch=on_epoch)
+fit_detr(model, fit, cfg, weights=weights, on_epoch=on_epoch)
