@@ -14,3 +14,4 @@ recipes:                       # one tiny candidate, so the search code runs
   - {name: "Lite0 ImageNet, 32 px", image_size: 32, epochs: 1, arch: efficientnet_lite0, weights_path: imagenet}
 basic_motions_seeds: [0]
 basic_motions_baselines: ["1NN-ED"]
+threads: 1                     # one torch thread: beside another job, two spinning OpenMP threads took 1,395 s against 63 s alone

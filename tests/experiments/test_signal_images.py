@@ -132,6 +132,13 @@ def test_select_rows_keeps_the_table_order_and_refuses_an_unknown_row():
         si.select_rows("3.4", ["Ours (Dense, Fusd)"])
 
 
+# The representations the default trains at 128 px instead of the search's size, each measured
+# ahead on held-out training subjects with the chosen recipe (scripts/probe_signal_recipe.py
+# --image-size 128, four folds; its docstring and params/default/02_cnn_action_recognition.yaml's
+# header have the numbers): a size changed without such a measurement fails the test below.
+AT_128 = {"skeleton": {"sparse": 128}, "inertial": {"dense": 128}}
+
+
 def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
     # The default runs the recipe search and the fused-scaling ablation in part `search` and writes
     # their choice into the training parts' parameters: this fails when the record and those part.
@@ -148,8 +155,8 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     for name in training:
         p = parts[name]
         assert p["recipes"] == [] and p["fused_ablation_seeds"] == [] and not p["basic_motions"], name
-        assert (p["epochs"], p["image_size"]) == (recipe.epochs, {"sparse": recipe.image_size,
-                                                                  "dense": recipe.image_size}), name
+        size = {"sparse": recipe.image_size, "dense": recipe.image_size} | AT_128.get(name, {})
+        assert (p["epochs"], p["image_size"]) == (recipe.epochs, size), name
         assert all(p[k] == v for k, v in recipe.fields.items()), name
         assert p["fused_scaling"] == scaling, name
     # the training parts cover Table 3.4's 12 rows once; the search part trains none of them
