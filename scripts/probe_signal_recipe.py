@@ -59,7 +59,10 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   ``--row "Ours (Sparse, Inertial)"`` 64 px 61.7 / 63.9, 128 px 69.2 / 74.1 (paired +7.5 / +10.2);
   ~640 s per 128 px fold against ~200.
 Every row measured favours 128 px, so notebook 02's search should choose the image size per
-representation, at 3x the training time of the rows that take it.
+representation, at 3x the training time of the rows that take it. Until it does, the default's
+`skeleton` and `inertial` parts train the two rows measured on four folds at 128 px (regenerated
+at 709eb90): on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, dense
+inertial 80.0 +- 2.8 -> 81.4 +- 0.9 and + AIS 80.9 -> 83.0.
 """
 import argparse
 import dataclasses
