@@ -23,6 +23,23 @@ draws 0 / 1 / 2, one-shot accuracy %):
   sets): ResNet-18 random 32 px 20 ep 42.8 +- 0.7 (42.3 / 43.6 / 42.4); Lite0 ImageNet 64 px 20 ep at
   lr 1e-4 (closer to the thesis's near-frozen pretrained trunk) 37.6 +- 2.4 (40.3 / 36.0 / 36.6):
   a gentler fine-tune of ImageNet features does not rescue the small auxiliary sets here.
+
+Measured on main bd78a92's code plus 4cb8e47's inertial image size (which no skeleton run uses), on
+the 2-core AMD EPYC without AVX-512 that the README names the second machine, one thread each, two
+side by side; held-out draws 0 / 1 / 2. The same machine's rerun of notebook 04's search gave
+ResNet-18 random 32 px 20 ep 64.1 +- 1.7 and Lite0 ImageNet 64 px 20 ep 69.8 +- 3.3 (committed, from
+the first machine: 70.6 and 63.0), so the baselines below are this machine's:
+- skeleton images, 15 train / 8 held out: Chapter 3's chosen recipe, Lite0 ImageNet 64 px 20 ep at
+  lr 3e-3 and weight decay 0.05, 66.1 +- 4.7 (62.3 / 64.6 / 71.4, 683 s; the search's rerun repeated
+  66.1); ResNet-18 random 32 px 20 ep at lr 3e-3, wd 0.05 68.3 +- 6.0 (72.1 / 61.4 / 71.4, 410 s);
+  ResNet-18 random 32 px 40 ep (lr 1e-3) 69.3 +- 6.7 (70.4 / 62.2 / 75.4, 734 s). All five lie within
+  64-70 %, a band no wider than one machine's rounding moves a single recipe (6 pp): three draws with
+  one training run each cannot order these recipes.
+- skeleton images, 7 train / 16 held out, *no training* (epochs 0: ImageNet Lite0 features through
+  the untrained projection head, batch norm recomputed on the auxiliary images): 24.0 +- 4.5 at 64 px,
+  25.4 +- 3.0 at 128 px, against 42.8 for the trained ResNet-18 of the first list. At these sizes ImageNet features
+  alone separate these images' classes poorly, so they do not explain by themselves how the thesis's
+  near-frozen fine-tune (RMSprop lr 1e-6, 224 px, untested here) reaches 59.4 % with 3 auxiliary classes.
 """
 import argparse
 import dataclasses
