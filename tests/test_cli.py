@@ -40,3 +40,18 @@ def test_benchmark_representations_prints_the_json_the_issue_asks_for():
     assert result["sparse_speedup_vs_matplotlib"] > 1
     assert {"sparse", "dense", "skeleton_dml"} <= set(result["representations"])
     assert result["matplotlib_reference"]["samples_per_s"] > 0
+
+
+def test_benchmark_gcn_says_whether_this_cpu_runs_bf16_natively():
+    import json
+
+    import torch
+
+    r = _run("benchmark", "gcn", "--frames", "4", "--batch-size", "2", "--steps", "1", "--warmup", "0",
+             "--threads", "1")
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    speeds = result["sequences_per_s"]
+    assert result["cpu"]["native_bf16"] == torch.ops.mkldnn._is_mkldnn_bf16_supported()
+    assert result["cpu"]["capability"] == torch.backends.cpu.get_cpu_capability()
+    assert result["cpu"]["faster"] == max(speeds, key=speeds.get)

@@ -199,6 +199,22 @@ def configure(parser) -> None:
         "detr", help="DETR segmentation training throughput (images/s, random skeleton-image crops)"))
 
 
+def cpu_precision(sequences_per_s: dict[str, float]) -> dict:
+    """What this CPU offers bf16 autocast, beside the precision a throughput run measured faster.
+
+    oneDNN runs bf16 natively only on CPUs with bf16 instructions (AVX-512-BF16, AMX); elsewhere it
+    emulates them. bf16 vs fp32 sequences/s of the AGCN at batch 8 measured 10.6 vs 7.1 at T = 128 on
+    the machine whose timings params/03_fusion_gcn.yaml gives, but 0.55 vs 6.2 at T = 64 (``benchmark
+    gcn --frames 64 --threads 2``) on an AVX2-only AMD EPYC without them, where notebook 03's
+    ``precision: bf16-mixed`` makes a run about 11x slower than fp32.
+    """
+    import torch
+
+    return {"capability": torch.backends.cpu.get_cpu_capability(),
+            "native_bf16": bool(torch.ops.mkldnn._is_mkldnn_bf16_supported()),
+            "faster": max(sequences_per_s, key=sequences_per_s.get)}
+
+
 def run(args) -> int:
     if args.target == "datamodule":
         from thesis_lib.training import benchmark as training_benchmark
@@ -207,7 +223,13 @@ def run(args) -> int:
     if args.target == "gcn":
         from thesis_lib.training import graph as graph_training
 
-        return graph_training.run_benchmark(args)
+        result = graph_training.benchmark_throughput(batch_size=args.batch_size, frames=args.frames,
+                                                     variant=args.variant, steps=args.steps, warmup=args.warmup,
+                                                     seed=args.seed, threads=args.threads)
+        result["cpu"] = cpu_precision(result["sequences_per_s"])
+        json.dump(result, sys.stdout, indent=1, default=float)
+        sys.stdout.write("\n")
+        return 0
     if args.target == "dml":
         from thesis_lib.training import metric_learning
 
