@@ -11,7 +11,10 @@ It prints one JSON line (each fold's accuracy, the mean, seconds).
     python scripts/probe_gcn_epochs.py --epochs 60 --folds 1
 
 Validation only: a schedule it points to still has to be put to notebook 03's parameters and
-regenerated there.
+regenerated there. ``--precision`` defaults to the parameters' bf16-mixed; on a CPU without native
+bf16 (``benchmark gcn`` prints ``cpu.native_bf16``) give ``32-true``: on an AVX2-only AMD EPYC a
+60-epoch fold in bf16 had trained 3 epochs after 55 min (0.55 sequences/s against fp32's 6.2) and
+was stopped, so this probe has no result yet.
 """
 import argparse
 import json
@@ -30,6 +33,8 @@ ap.add_argument("--row", default="Skeleton + IMU (Center)", choices=sorted(fg.RE
 ap.add_argument("--folds", type=int, default=None,
                 help="hold out the first N training subjects in turn (default: every training subject)")
 ap.add_argument("--per-class", type=int, default=None, help="cap samples per class and split (a quick check)")
+ap.add_argument("--precision", default=None, choices=["32-true", "bf16-mixed"],
+                help="autocast precision (default: the parameters'; 32-true where the CPU lacks native bf16)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
@@ -38,7 +43,7 @@ p = load_parts("03_fusion_gcn", "default")["headline"]  # the default's preproce
 prep = fg.Preprocessing(frames=p["frames"], pad=p["pad"], imu_pad=p["imu_pad"], imu_scale=p["imu_scale"],
                         centre=p["centre"], rotate=p["rotate"])
 cfg = fg.train_config(epochs=args.epochs, batch_size=p["batch_size"], lr=p["lr"], weight_decay=p["weight_decay"],
-                      precision=p["precision"], num_workers=0, accelerator="cpu", devices=1)
+                      precision=args.precision or p["precision"], num_workers=0, accelerator="cpu", devices=1)
 data = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
 utd = fg.prepare(data, "cross_subject", per_class=args.per_class)
 t0 = time.perf_counter()
@@ -48,5 +53,5 @@ h = fg.PROBE_HEADER
 print(json.dumps({"row": args.row, "epochs": args.epochs, "restart_epochs": cfg.restart_epochs,
                   "val_accuracy": row[h.index("val accuracy")], "std": row[h.index("std")],
                   "per_fold": row[h.index("per fold")], "val_subjects": row[h.index("val subjects")],
-                  "frames": prep.frames, "precision": p["precision"], "seconds": round(time.perf_counter() - t0),
+                  "frames": prep.frames, "precision": cfg.precision, "seconds": round(time.perf_counter() - t0),
                   "threads": args.threads}), flush=True)
