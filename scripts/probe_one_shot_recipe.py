@@ -34,7 +34,11 @@ the first machine: 70.6 and 63.0), so the baselines below are this machine's:
   66.1); ResNet-18 random 32 px 20 ep at lr 3e-3, wd 0.05 68.3 +- 6.0 (72.1 / 61.4 / 71.4, 410 s);
   ResNet-18 random 32 px 40 ep (lr 1e-3) 69.3 +- 6.7 (70.4 / 62.2 / 75.4, 734 s). All five lie within
   64-70 %, a band no wider than one machine's rounding moves a single recipe (6 pp): three draws with
-  one training run each cannot order these recipes.
+  one training run each cannot order these recipes. Six draws (0-5) of the search's two leaders:
+  Lite0 ImageNet 64 px 20 ep 69.9 +- 3.6 (66.0 / 72.0 / 71.4 / 65.3 / 74.6 / 70.2, 1460 s) and ResNet-18
+  random 32 px 20 ep 69.3 +- 7.7 (65.2 / 65.0 / 62.1 / 75.0 / 82.3 / 66.1, 830 s): draws 0-2 repeat the
+  search's 69.8 and 64.1, and the paired difference is +0.6 +- 3.2 pp (mean +- standard error over
+  the six draws), a tie where three draws had shown a 5.7 pp lead.
 - skeleton images, 7 train / 16 held out, *no training* (epochs 0: ImageNet Lite0 features through
   the untrained projection head, batch norm recomputed on the auxiliary images): 24.0 +- 4.5 at 64 px,
   25.4 +- 3.0 at 128 px, against 42.8 for the trained ResNet-18 of the first list. At these sizes ImageNet features
