@@ -13,7 +13,7 @@ It prints one JSON line (each fold's accuracy, the mean, seconds).
 Validation only: a schedule it points to still has to be put to notebook 03's parameters and
 regenerated there. ``--precision`` defaults to the parameters' bf16-mixed; on a CPU without native
 bf16 (``benchmark gcn`` prints ``cpu.native_bf16``) give ``32-true``: on an AVX2-only AMD EPYC a
-60-epoch fold in bf16 had trained 3 epochs after 55 min (0.55 sequences/s against fp32's 6.2) and
+60-epoch fold in bf16 was in about its 3rd epoch after 55 min (0.55 sequences/s against fp32's 6.2) and
 was stopped, so this probe has no result yet.
 """
 import argparse
@@ -25,6 +25,7 @@ import torch
 from thesis_lib.data import registry
 from thesis_lib.experiments import fusion_gcn as fg
 from thesis_lib.params import load_parts
+from thesis_lib.training.graph import PRECISIONS
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--epochs", type=int, required=True, help="epochs, three cosine cycles (the default: 30; thesis: 60)")
@@ -33,7 +34,7 @@ ap.add_argument("--row", default="Skeleton + IMU (Center)", choices=sorted(fg.RE
 ap.add_argument("--folds", type=int, default=None,
                 help="hold out the first N training subjects in turn (default: every training subject)")
 ap.add_argument("--per-class", type=int, default=None, help="cap samples per class and split (a quick check)")
-ap.add_argument("--precision", default=None, choices=["32-true", "bf16-mixed"],
+ap.add_argument("--precision", default=None, choices=PRECISIONS,
                 help="autocast precision (default: the parameters'; 32-true where the CPU lacks native bf16)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
