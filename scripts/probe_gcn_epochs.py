@@ -14,7 +14,17 @@ Validation only: a schedule it points to still has to be put to notebook 03's pa
 regenerated there. ``--precision`` defaults to the parameters' bf16-mixed; on a CPU without native
 bf16 (``benchmark gcn`` prints ``cpu.native_bf16``) give ``32-true``: on an AVX2-only AMD EPYC a
 60-epoch fold in bf16 was in about its 3rd epoch after 55 min (0.55 sequences/s against fp32's 6.2) and
-was stopped, so this probe has no result yet.
+was stopped.
+
+Measured at e0373ad on that AMD EPYC (2 cores, AVX2 only), ``--folds 1 --precision 32-true
+--threads 1``, the two schedules side by side, Skeleton + IMU (Center), T = 64, training subject 1
+held out (324 fit / 107 validation samples), final epoch:
+- 30 epochs (restarts every 10): 92.5 % (99 of 107), 2,370 s;
+- 60 epochs (restarts every 20, the thesis's schedule): 99.1 % (106 of 107), 4,664 s.
+One fold, so seven samples: it does not order the schedules by itself (fold-to-fold spread in the
+preprocessing probe was up to 25 pp), but it is the measured side of the default's Table 4.1 gap
+(Center 91.2 against the thesis's 94.4): the 30-epoch default leaves accuracy on the table, and the
+60 epochs it would take double the headline part's hour. Next: folds 3 / 5 / 7 of both schedules.
 """
 import argparse
 import json

@@ -58,8 +58,21 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   ``--row "Ours (Sparse, Fused)"`` 64 px 66.4 / 62.0, 128 px 68.2 / 69.4 (paired +1.8 / +7.4);
   ``--row "Ours (Sparse, Inertial)"`` 64 px 61.7 / 63.9, 128 px 69.2 / 74.1 (paired +7.5 / +10.2);
   ~640 s per 128 px fold against ~200.
-Every row measured favours 128 px, so notebook 02's search should choose the image size per
-representation, at 3x the training time of the rows that take it. Until it does, the default's
+- ``--row "Ours (Dense, Skeleton)"`` (at e0373ad on the second machine, four folds; the 64 px
+  fold 1 repeated 87.9 to the digit, so the 64 px folds are the ones recorded above for
+  ``lr=0.003 weight_decay=0.05``): 64 px 87.9 / 88.9 / 84.3 / 96.3, mean 89.3 +- 4.4; 128 px
+  92.5 / 84.3 / 83.3 / 92.6, mean 88.2 +- 4.4 (paired +4.6 / -4.6 / -1.0 / -3.7, -1.2 +- 2.1 SE),
+  ~750-900 s per fold against ~260. A dense image is one row per joint (x, y, z in RGB), so at
+  64 px each of the 20 joints already has about three pixel rows: resolution does not explain the
+  dense skeleton rows' gap (2.9 pp on the test split), unlike the sparse rows' 60 lines.
+- ``--row "Ours (Dense, Skeleton, AIS)"`` (same machine and commit, folds 1 / 7; earlier copies of
+  this script dropped AIS, so this is its first AIS measurement): 64 px 88.8 / 88.9, 128 px
+  94.4 / 87.0 (paired +5.6 / -1.9): no clear gain from resolution either. Against the non-AIS row
+  on the same folds, AIS is +0.9 / -7.4 at 64 px and +1.9 / -5.6 at 128 px: two folds point at
+  the augmentation rather than the image size for the dense skeleton + AIS row's gap (4.6 pp on
+  the test split); weak evidence, to be checked on folds 3 / 5.
+Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
+size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 `skeleton` and `inertial` parts train the two rows measured on four folds at 128 px (regenerated
 at 709eb90): on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, dense
 inertial 80.0 +- 2.8 -> 81.4 +- 0.9 and + AIS 80.9 -> 83.0.
@@ -129,13 +142,15 @@ with tempfile.TemporaryDirectory() as logs:
                                  cache_root=results_dir("default") / "cache" / "representations",
                                  prereduced=prereduced)
         run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
-        tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size}  # every line names its run
+        # every line names its run
+        tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size, "ais": spec.ais}
         scores = []
         for fit, val in folds:
             s = int(np.unique(utd.groups[val])[0])
             t0 = time.perf_counter()
             res = si.run_row(f"probe {name} s{s}", images, utd.labels, fit, [], val, run_cfg, seeds=[p["seed"]],
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
+                             augment=si.ais_for(spec.representation, spec.ais),  # as notebook 02: AIS rows augment
                              class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
             print(json.dumps({**tag, "held_out_subject": s, "fit": len(fit), "val": len(val),
