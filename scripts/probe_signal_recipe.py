@@ -68,9 +68,11 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
 - ``--row "Ours (Dense, Skeleton, AIS)"`` (same machine and commit, folds 1 / 7; earlier copies of
   this script dropped AIS, so this is its first AIS measurement): 64 px 88.8 / 88.9, 128 px
   94.4 / 87.0 (paired +5.6 / -1.9): no clear gain from resolution either. Against the non-AIS row
-  on the same folds, AIS is +0.9 / -7.4 at 64 px and +1.9 / -5.6 at 128 px: two folds point at
-  the augmentation rather than the image size for the dense skeleton + AIS row's gap (4.6 pp on
-  the test split); weak evidence, to be checked on folds 3 / 5.
+  on the same folds, AIS is +0.9 / -7.4 at 64 px and +1.9 / -5.6 at 128 px. At 64 px on all four
+  folds AIS gives 88.8 / 84.3 / 87.0 / 88.9, mean 87.2 +- 1.9, against 89.3 +- 4.4 without
+  (paired +0.9 / -4.6 / +2.7 / -7.4, -2.1 +- 2.4 SE): a loss within noise, which points at the
+  augmentation rather than the image size for the dense skeleton + AIS row's gap (4.6 pp on the
+  test split, where AIS costs 1.5 pp against the non-AIS row).
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 `skeleton` and `inertial` parts train the two rows measured on four folds at 128 px (regenerated
