@@ -65,9 +65,9 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   ~750-900 s per fold against ~260. A dense image is one row per joint (x, y, z in RGB), so at
   64 px each of the 20 joints already has about three pixel rows: resolution does not explain the
   dense skeleton rows' gap (2.9 pp on the test split), unlike the sparse rows' 60 lines.
-- ``--row "Ours (Dense, Skeleton, AIS)"`` (same machine and commit, folds 1 / 7; earlier copies of
-  this script dropped AIS, so this is its first AIS measurement): 64 px 88.8 / 88.9, 128 px
-  94.4 / 87.0 (paired +5.6 / -1.9): no clear gain from resolution either. Against the non-AIS row
+- ``--row "Ours (Dense, Skeleton, AIS)"`` (same machine, at c2d71fe, folds 1 / 7; before that
+  commit this script trained AIS rows without AIS, so these are its first AIS measurements):
+  64 px 88.8 / 88.9, 128 px 94.4 / 87.0 (paired +5.6 / -1.9): no clear gain from resolution either. Against the non-AIS row
   on the same folds, AIS is +0.9 / -7.4 at 64 px and +1.9 / -5.6 at 128 px. At 64 px on all four
   folds AIS gives 88.8 / 84.3 / 87.0 / 88.9, mean 87.2 +- 1.9, against 89.3 +- 4.4 without
   (paired +0.9 / -4.6 / +2.7 / -7.4, -2.1 +- 2.4 SE): a loss within noise, which points at the
@@ -129,6 +129,7 @@ cfg = si.train_config(epochs=p["epochs"], selection="last", **common)
 utd = si.prepare(registry.open_dataset("utd_mhad", None, require_real=True), "cross_subject",
                  per_class=p["utd_per_class"])
 spec = next(r for r in si.select_rows("3.4", [args.row]))
+augment = si.ais_for(spec.representation, spec.ais)  # as notebook 02: AIS rows augment, others not
 samples, prereduced = si.row_samples(utd.records, spec)
 folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
 if args.subjects:
@@ -152,8 +153,7 @@ with tempfile.TemporaryDirectory() as logs:
             t0 = time.perf_counter()
             res = si.run_row(f"probe {name} s{s}", images, utd.labels, fit, [], val, run_cfg, seeds=[p["seed"]],
                              log_dir=logs, image_size=recipe.image_size, num_classes=utd.num_classes,
-                             augment=si.ais_for(spec.representation, spec.ais),  # as notebook 02: AIS rows augment
-                             class_names=utd.class_names)
+                             augment=augment, class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
             print(json.dumps({**tag, "held_out_subject": s, "fit": len(fit), "val": len(val),
                               "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
