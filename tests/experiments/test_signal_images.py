@@ -134,10 +134,11 @@ def test_select_rows_keeps_the_table_order_and_refuses_an_unknown_row():
 
 # The representations the default trains at 128 px instead of the search's size, each measured
 # ahead on held-out training subjects with the chosen recipe (scripts/probe_signal_recipe.py
-# --image-size 128, four folds; the sparse fused rows two folds each; its docstring and
+# --image-size 128, four folds; the sparse inertial and fused rows two folds each; its docstring and
 # params/default/02_cnn_action_recognition.yaml have the numbers): a size changed without such a
 # measurement fails the test below.
-AT_128 = {"skeleton": {"sparse": 128}, "inertial": {"dense": 128},
+AT_128 = {"skeleton": {"sparse": 128}, "dense-inertial": {"dense": 128},
+          "sparse-inertial": {"sparse": 128}, "sparse-inertial-ais": {"sparse": 128},
           "sparse-fused": {"sparse": 128}, "sparse-fused-ais": {"sparse": 128}}
 
 
