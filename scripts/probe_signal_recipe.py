@@ -102,11 +102,17 @@ machine (one thread each, two side by side; each compared with the same machine'
   schedule is doubled: the best dense skeleton setting measured, at ~400-560 s per fold against ~210.
 - ``--row "Ours (Dense, Inertial)" --subjects 1 7 --image-size 128 --epochs 80``: 72.0 / 71.3 against
   70.1 / 75.0 at 40 epochs (+1.9 / -3.7), ~1,270-1,410 s per fold: no gain from the schedule.
+- ``--row "Ours (Sparse, Skeleton, AIS)" --subjects 1 7 --image-size 128 --epochs 80`` (at 5af410e):
+  90.7 / 84.3 against 88.8 / 87.0 with AIS at 40 epochs (+1.9 / -2.7) and 91.6 / 82.4 without AIS at
+  40 (-0.9 / +1.9), ~1,960-1,990 s per fold beside another job: unlike dense skeleton, two folds show
+  no clear gain from the longer schedule for this row.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
-`skeleton` and `inertial` parts train the two rows measured on four folds at 128 px (regenerated
-at 709eb90): on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, dense
-inertial 80.0 +- 2.8 -> 81.4 +- 0.9 and + AIS 80.9 -> 83.0.
+parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
+on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, dense inertial
+80.0 +- 2.8 -> 81.4 +- 0.9 and + AIS 80.9 -> 83.0), then sparse fused and sparse inertial at 128 px
+(b563e75, 5af410e: sparse fused 77.2 -> 87.4 and + AIS 81.4 +- 2.1 -> 87.8 +- 1.0, sparse inertial
+72.6 -> 74.4 and + AIS 75.3 +- 1.1 -> 79.8 +- 1.9).
 """
 import argparse
 import dataclasses
