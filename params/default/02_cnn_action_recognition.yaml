@@ -1,4 +1,4 @@
-# default (CPU, 2 cores, one thread per part, about 5 h of core time in eight parts): the base
+# default (CPU, 2 cores, one thread per part, about 6 h of core time in eight parts): the base
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the training parts carry its
