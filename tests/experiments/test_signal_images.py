@@ -132,14 +132,24 @@ def test_select_rows_keeps_the_table_order_and_refuses_an_unknown_row():
         si.select_rows("3.4", ["Ours (Dense, Fusd)"])
 
 
-# The representations the default trains at 128 px instead of the search's size, each measured
-# ahead on held-out training subjects with the chosen recipe (scripts/probe_signal_recipe.py
-# --image-size 128, four folds; the sparse inertial and fused rows two folds each; its docstring and
-# params/default/02_cnn_action_recognition.yaml have the numbers): a size changed without such a
-# measurement fails the test below.
-AT_128 = {"skeleton": {"sparse": 128}, "dense-inertial": {"dense": 128},
-          "sparse-inertial": {"sparse": 128}, "sparse-inertial-ais": {"sparse": 128},
-          "sparse-fused": {"sparse": 128}, "sparse-fused-ais": {"sparse": 128}}
+# The (representation, modality) images the default trains at 128 px instead of the search's size,
+# each measured ahead on held-out training subjects with the chosen recipe
+# (scripts/probe_signal_recipe.py --image-size 128, four folds; the sparse inertial and fused rows
+# two folds each; its docstring and params/default/02_cnn_action_recognition.yaml have the numbers):
+# a size changed without such a measurement fails the test below, however the parts are split.
+AT_128 = {("sparse", "skeleton"), ("sparse", "inertial"), ("sparse", "fused"), ("dense", "inertial")}
+
+
+def _measured_sizes(rows, search_size):
+    """A part's ``image_size`` as the measurements prescribe for its rows: 128 px for a representation
+    whose rows are all in AT_128, the search's size otherwise (also for representations it trains none of)."""
+    specs = si.select_rows("3.4", rows)
+    sizes = {}
+    for rep in ("sparse", "dense"):
+        measured = {(s.representation, s.modality) in AT_128 for s in specs if s.representation == rep}
+        assert len(measured) <= 1, f"{rep} rows measured and unmeasured at 128 px share one part: {rows}"
+        sizes[rep] = 128 if measured == {True} else search_size
+    return sizes
 
 
 def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
@@ -158,8 +168,7 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     for name in training:
         p = parts[name]
         assert p["recipes"] == [] and p["fused_ablation_seeds"] == [] and not p["basic_motions"], name
-        size = {"sparse": recipe.image_size, "dense": recipe.image_size} | AT_128.get(name, {})
-        assert (p["epochs"], p["image_size"]) == (recipe.epochs, size), name
+        assert (p["epochs"], p["image_size"]) == (recipe.epochs, _measured_sizes(p["rows"], recipe.image_size)), name
         assert all(p[k] == v for k, v in recipe.fields.items()), name
         assert p["fused_scaling"] == scaling, name
     # the training parts cover Table 3.4's 12 rows once; the search part trains none of them
