@@ -10,15 +10,19 @@
 # vs 79.1 +- 5.8 at 64 px, ahead on every fold; dense inertial 75.2 +- 3.4 vs 66.6 +- 5.3, ahead on
 # three of four; sparse inertial and fused on folds 1/7, ahead on both for all four rows: part
 # comments). The dense skeleton and fused images stay at 64 px.
-# Measured wall times (one thread each, two parts side by side): skeleton 1 h 57 min (over the
-# hour: to be split like the others), sparse-inertial 20 min, sparse-inertial-ais 51 min,
+# Epochs: the search's 40 everywhere but dense skeleton + AIS, which trains 80 (the schedule scaled
+# with it), measured ahead of AIS at 40 epochs on four held-out subjects (+2.8 +- 1.6 SE: part comment).
+# Measured wall times (one thread each, two parts side by side): the skeleton rows 1 h 57 min as one
+# part before the split below, sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.
 profile: default
 parts:
   search: {rows: [], threads: 1}   # recipe search + fused-scaling ablation + BasicMotions, ~30 min
-  skeleton: &train                 # 8 runs (3 seeds on the two rows Table 3.11 repeats, 1 on the others), 1 h 57 min
-    rows: ["Ours (Sparse, Skeleton)", "Ours (Sparse, Skeleton, AIS)", "Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"]
+  # The skeleton rows in four parts (one of 1 h 57 min before), so that each fits the hour and a
+  # schedule change for one row stales only its part.
+  sparse-skeleton: &train          # 1 run at 128 px
+    rows: ["Ours (Sparse, Skeleton)"]
     recipes: []
     arch: efficientnet_lite0
     weights_path: imagenet
@@ -30,6 +34,22 @@ parts:
     fused_ablation_seeds: []
     basic_motions: false
     threads: 1
+  sparse-skeleton-ais:             # 3 runs at 128 px; 80 epochs not measured ahead here (+1.9 / -2.7 on
+    <<: *train                     # held-out subjects 1 / 7: scripts/probe_signal_recipe.py docstring)
+    rows: ["Ours (Sparse, Skeleton, AIS)"]
+  dense-skeleton:                  # 3 runs at 64 px
+    <<: *train
+    image_size: {sparse: 64, dense: 64}
+    rows: ["Ours (Dense, Skeleton)"]
+  # Dense skeleton + AIS at 80 epochs: on held-out subjects 1/3/5/7 (probe_signal_recipe.py --row
+  # "Ours (Dense, Skeleton, AIS)" --epochs 80) 88.8 / 87.0 / 88.0 / 96.3, mean 90.0 +- 3.7, against
+  # AIS at 40 epochs +2.8 +- 1.6 SE and against no AIS at 80 +2.3 +- 2.2: AIS pays off once the
+  # schedule leaves it time; at 40 epochs it cost -2.1 +- 2.4.
+  dense-skeleton-ais:              # 1 run at 64 px and 80 epochs
+    <<: *train
+    image_size: {sparse: 64, dense: 64}
+    epochs: 80
+    rows: ["Ours (Dense, Skeleton, AIS)"]
   # The inertial rows in three parts: the sparse ones train at 128 px, measured ahead of 64 px on
   # both held-out subjects (scripts/probe_signal_recipe.py --image-size 128 --subjects 1 7:
   # Sparse Inertial +7.5 / +10.2, Sparse Inertial + AIS 0.0 / +5.6 pp); the dense ones at 128 px

@@ -152,6 +152,29 @@ def _measured_sizes(rows, search_size):
     return sizes
 
 
+# The rows the default trains 80 epochs instead of the search's 40, each measured ahead on held-out
+# training subjects (scripts/probe_signal_recipe.py --epochs 80, four folds: dense skeleton + AIS
+# +2.8 +- 1.6 SE against 40 epochs), keyed by (representation, modality, AIS) like AT_128.
+AT_80_EPOCHS = {("dense", "skeleton", True)}
+
+
+def _measured_epochs(rows, search_epochs):
+    """A part's ``epochs``: 80 when all its rows are in AT_80_EPOCHS, the search's otherwise."""
+    measured = {(s.representation, s.modality, s.ais) in AT_80_EPOCHS for s in si.select_rows("3.4", rows)}
+    assert len(measured) <= 1, f"rows measured and unmeasured at 80 epochs share one part: {rows}"
+    return 80 if measured == {True} else search_epochs
+
+
+def test_measured_exceptions_are_per_row_and_refuse_a_mixed_part():
+    assert _measured_epochs(["Ours (Dense, Skeleton, AIS)"], 40) == 80
+    assert _measured_epochs(["Ours (Sparse, Skeleton, AIS)"], 40) == 40
+    assert _measured_sizes(["Ours (Dense, Inertial)"], 64) == {"sparse": 64, "dense": 128}
+    with pytest.raises(AssertionError, match="80 epochs"):
+        _measured_epochs(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], 40)
+    with pytest.raises(AssertionError, match="128 px"):
+        _measured_sizes(["Ours (Dense, Skeleton)", "Ours (Dense, Inertial)"], 64)
+
+
 def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
     # The default runs the recipe search and the fused-scaling ablation in part `search` and writes
     # their choice into the training parts' parameters: this fails when the record and those part.
@@ -168,7 +191,8 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     for name in training:
         p = parts[name]
         assert p["recipes"] == [] and p["fused_ablation_seeds"] == [] and not p["basic_motions"], name
-        assert (p["epochs"], p["image_size"]) == (recipe.epochs, _measured_sizes(p["rows"], recipe.image_size)), name
+        expected = (_measured_epochs(p["rows"], recipe.epochs), _measured_sizes(p["rows"], recipe.image_size))
+        assert (p["epochs"], p["image_size"]) == expected, name
         assert all(p[k] == v for k, v in recipe.fields.items()), name
         assert p["fused_scaling"] == scaling, name
     # the training parts cover Table 3.4's 12 rows once; the search part trains none of them
