@@ -1,4 +1,4 @@
-# default (CPU, 2 cores, one thread per part, about 6 h of core time in eight parts): the base
+# default (CPU, 2 cores, one thread per part, about 6 h of core time in eleven parts): the base
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the training parts carry its
@@ -12,8 +12,9 @@
 # comments). The dense skeleton and fused images stay at 64 px.
 # Epochs: the search's 40 everywhere but dense skeleton + AIS, which trains 80 (the schedule scaled
 # with it), measured ahead of AIS at 40 epochs on four held-out subjects (+2.8 +- 1.6 SE: part comment).
-# Measured wall times (one thread each, two parts side by side): the skeleton rows 1 h 57 min as one
-# part before the split below, sparse-inertial 20 min, sparse-inertial-ais 51 min,
+# Measured wall times (one thread each, two parts side by side): sparse-skeleton 17 min,
+# sparse-skeleton-ais 50 min, dense-skeleton 16 min, dense-skeleton-ais 11 min (80 epochs; the
+# skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.
 profile: default
