@@ -12,6 +12,8 @@
 # comments). The dense skeleton and fused images stay at 64 px.
 # Epochs: the search's 40 everywhere but dense skeleton + AIS, which trains 80 (the schedule scaled
 # with it), measured ahead of AIS at 40 epochs on four held-out subjects (+2.8 +- 1.6 SE: part comment).
+# Trunk: the search's Lite0 everywhere but dense skeleton, which trains ImageNet Lite2, measured
+# ahead on three of four held-out subjects (+2.5 +- 2.5 SE: part comment).
 # Measured wall times (one thread each, two parts side by side): sparse-skeleton 17 min,
 # sparse-skeleton-ais 50 min, dense-skeleton 16 min, dense-skeleton-ais 11 min (80 epochs; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
@@ -38,9 +40,16 @@ parts:
   sparse-skeleton-ais:             # 3 runs at 128 px; 80 epochs not measured ahead here (+1.9 / -2.7 on
     <<: *train                     # held-out subjects 1 / 7: scripts/probe_signal_recipe.py docstring)
     rows: ["Ours (Sparse, Skeleton, AIS)"]
-  dense-skeleton:                  # 3 runs at 64 px
+  # Dense skeleton with ImageNet Lite2 (B2's depth and width, the closer stand-in for the thesis's
+  # B2) instead of the search's Lite0: on held-out subjects 1/3/5/7 (probe_signal_recipe.py --row
+  # "Ours (Dense, Skeleton)" --set arch=efficientnet_lite2, at 3f3e81f) 89.7 / 90.7 / 93.5 / 93.5,
+  # mean 91.9 +- 1.7, against Lite0's 87.9 / 88.9 / 84.3 / 96.3, 89.3 +- 4.4 (paired +2.5 +- 2.5 SE,
+  # ahead on three of four folds: a lead of one standard error, the weakest of the measured
+  # exceptions), ~340-430 s per fold against ~260.
+  dense-skeleton:                  # 3 runs at 64 px with Lite2
     <<: *train
     image_size: {sparse: 64, dense: 64}
+    arch: efficientnet_lite2
     rows: ["Ours (Dense, Skeleton)"]
   # Dense skeleton + AIS at 80 epochs: on held-out subjects 1/3/5/7 (probe_signal_recipe.py --row
   # "Ours (Dense, Skeleton, AIS)" --epochs 80) 88.8 / 87.0 / 88.0 / 96.3, mean 90.0 +- 3.7, against

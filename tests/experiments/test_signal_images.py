@@ -158,6 +158,19 @@ def _measured_sizes(rows, search_size):
 AT_80_EPOCHS = {("dense", "skeleton", True)}
 
 
+# The rows the default trains with ImageNet Lite2 instead of the search's trunk, measured ahead on
+# held-out training subjects (probe_signal_recipe.py --set arch=efficientnet_lite2, four folds: dense
+# skeleton +2.5 +- 2.5 SE), keyed like AT_80_EPOCHS.
+WITH_LITE2 = {("dense", "skeleton", False)}
+
+
+def _measured_arch(rows, search_arch):
+    """A part's ``arch``: efficientnet_lite2 when all its rows are in WITH_LITE2, the search's otherwise."""
+    measured = {(s.representation, s.modality, s.ais) in WITH_LITE2 for s in si.select_rows("3.4", rows)}
+    assert len(measured) <= 1, f"rows measured and unmeasured with Lite2 share one part: {rows}"
+    return "efficientnet_lite2" if measured == {True} else search_arch
+
+
 def _measured_epochs(rows, search_epochs):
     """A part's ``epochs``: 80 when all its rows are in AT_80_EPOCHS, the search's otherwise."""
     measured = {(s.representation, s.modality, s.ais) in AT_80_EPOCHS for s in si.select_rows("3.4", rows)}
@@ -171,6 +184,10 @@ def test_measured_exceptions_are_per_row_and_refuse_a_mixed_part():
     assert _measured_sizes(["Ours (Dense, Inertial)"], 64) == {"sparse": 64, "dense": 128}
     with pytest.raises(AssertionError, match="80 epochs"):
         _measured_epochs(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], 40)
+    assert _measured_arch(["Ours (Dense, Skeleton)"], "efficientnet_lite0") == "efficientnet_lite2"
+    assert _measured_arch(["Ours (Dense, Skeleton, AIS)"], "efficientnet_lite0") == "efficientnet_lite0"
+    with pytest.raises(AssertionError, match="Lite2"):
+        _measured_arch(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], "efficientnet_lite0")
     with pytest.raises(AssertionError, match="128 px"):
         _measured_sizes(["Ours (Dense, Skeleton)", "Ours (Dense, Inertial)"], 64)
 
@@ -193,7 +210,8 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         assert p["recipes"] == [] and p["fused_ablation_seeds"] == [] and not p["basic_motions"], name
         expected = (_measured_epochs(p["rows"], recipe.epochs), _measured_sizes(p["rows"], recipe.image_size))
         assert (p["epochs"], p["image_size"]) == expected, name
-        assert all(p[k] == v for k, v in recipe.fields.items()), name
+        assert p["arch"] == _measured_arch(p["rows"], recipe.fields["arch"]), name
+        assert all(p[k] == v for k, v in recipe.fields.items() if k != "arch"), name
         assert p["fused_scaling"] == scaling, name
     # the training parts cover Table 3.4's 12 rows once; the search part trains none of them
     rows = [r for name in training for r in parts[name]["rows"]]
