@@ -106,6 +106,15 @@ machine (one thread each, two side by side; each compared with the same machine'
   90.7 / 84.3 against 88.8 / 87.0 with AIS at 40 epochs (+1.9 / -2.7) and 91.6 / 82.4 without AIS at
   40 (-0.9 / +1.9), ~1,960-1,990 s per fold beside another job: unlike dense skeleton, two folds show
   no clear gain from the longer schedule for this row.
+Trunk (``--set arch=efficientnet_lite2``: ImageNet Lite2, B2's depth and width, in place of the
+chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two side by side:
+- ``--row "Ours (Dense, Skeleton)"``, 64 px, four folds: 89.7 / 90.7 / 93.5 / 93.5, mean 91.9 +- 1.7,
+  against Lite0's 87.9 / 88.9 / 84.3 / 96.3 above (paired +1.8 / +1.8 / +9.2 / -2.8, +2.5 +- 2.5 SE:
+  ahead on three of four folds, by one standard error), ~340-430 s per fold against ~260. The default's
+  dense-skeleton part trains Lite2 since.
+- ``--row "Ours (Dense, Inertial)" --image-size 128 --subjects 1 7``: 72.0 / 75.0 against Lite0's
+  70.1 / 75.0 (paired +1.9 / 0.0), ~1,060-1,170 s per fold against ~640: no clear gain from the trunk,
+  so the Lite0 stand-in does not explain the dense inertial rows' gap on these folds either.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:

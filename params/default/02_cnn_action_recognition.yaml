@@ -15,7 +15,7 @@
 # Trunk: the search's Lite0 everywhere but dense skeleton, which trains ImageNet Lite2, measured
 # ahead on three of four held-out subjects (+2.5 +- 2.5 SE: part comment).
 # Measured wall times (one thread each, two parts side by side): sparse-skeleton 17 min,
-# sparse-skeleton-ais 50 min, dense-skeleton 16 min, dense-skeleton-ais 11 min (80 epochs; the
+# sparse-skeleton-ais 50 min, dense-skeleton 23 min (Lite2), dense-skeleton-ais 11 min (80 epochs; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.
