@@ -115,6 +115,9 @@ chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two s
 - ``--row "Ours (Dense, Inertial)" --image-size 128 --subjects 1 7``: 72.0 / 75.0 against Lite0's
   70.1 / 75.0 (paired +1.9 / 0.0), ~1,060-1,170 s per fold against ~640: no clear gain from the trunk,
   so the Lite0 stand-in does not explain the dense inertial rows' gap on these folds either.
+- ``--row "Ours (Dense, Skeleton, AIS)" --epochs 80 --subjects 1 7`` (at 4ea0ff1, one thread, beside
+  notebook 04's search): 96.3 / 97.2 against Lite0's 88.8 / 96.3 at 80 epochs (paired +7.5 / +0.9:
+  ahead on both), ~600 s per fold. The default's dense-skeleton-ais part trains Lite2 since.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:

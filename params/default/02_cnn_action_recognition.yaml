@@ -55,10 +55,14 @@ parts:
   # "Ours (Dense, Skeleton, AIS)" --epochs 80) 88.8 / 87.0 / 88.0 / 96.3, mean 90.0 +- 3.7, against
   # AIS at 40 epochs +2.8 +- 1.6 SE and against no AIS at 80 +2.3 +- 2.2: AIS pays off once the
   # schedule leaves it time; at 40 epochs it cost -2.1 +- 2.4.
-  dense-skeleton-ais:              # 1 run at 64 px and 80 epochs
+  # and with ImageNet Lite2, as dense skeleton (above): on held-out subjects 1 / 7 at 80 epochs
+  # (--set arch=efficientnet_lite2 --epochs 80) 96.3 / 97.2 against Lite0's 88.8 / 96.3
+  # (paired +7.5 / +0.9: ahead on both), ~600 s per fold.
+  dense-skeleton-ais:              # 1 run at 64 px and 80 epochs with Lite2
     <<: *train
     image_size: {sparse: 64, dense: 64}
     epochs: 80
+    arch: efficientnet_lite2
     rows: ["Ours (Dense, Skeleton, AIS)"]
   # The inertial rows in three parts: the sparse ones train at 128 px, measured ahead of 64 px on
   # both held-out subjects (scripts/probe_signal_recipe.py --image-size 128 --subjects 1 7:

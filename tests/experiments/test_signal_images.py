@@ -160,8 +160,8 @@ AT_80_EPOCHS = {("dense", "skeleton", True)}
 
 # The rows the default trains with ImageNet Lite2 instead of the search's trunk, measured ahead on
 # held-out training subjects (probe_signal_recipe.py --set arch=efficientnet_lite2, four folds: dense
-# skeleton +2.5 +- 2.5 SE), keyed like AT_80_EPOCHS.
-WITH_LITE2 = {("dense", "skeleton", False)}
+# skeleton +2.5 +- 2.5 SE; with AIS at 80 epochs two folds, +7.5 / +0.9), keyed like AT_80_EPOCHS.
+WITH_LITE2 = {("dense", "skeleton", False), ("dense", "skeleton", True)}
 
 
 def _measured_arch(rows, search_arch):
@@ -185,9 +185,9 @@ def test_measured_exceptions_are_per_row_and_refuse_a_mixed_part():
     with pytest.raises(AssertionError, match="80 epochs"):
         _measured_epochs(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], 40)
     assert _measured_arch(["Ours (Dense, Skeleton)"], "efficientnet_lite0") == "efficientnet_lite2"
-    assert _measured_arch(["Ours (Dense, Skeleton, AIS)"], "efficientnet_lite0") == "efficientnet_lite0"
+    assert _measured_arch(["Ours (Sparse, Skeleton, AIS)"], "efficientnet_lite0") == "efficientnet_lite0"
     with pytest.raises(AssertionError, match="Lite2"):
-        _measured_arch(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], "efficientnet_lite0")
+        _measured_arch(["Ours (Dense, Skeleton)", "Ours (Dense, Inertial)"], "efficientnet_lite0")
     with pytest.raises(AssertionError, match="128 px"):
         _measured_sizes(["Ours (Dense, Skeleton)", "Ours (Dense, Inertial)"], 64)
 
