@@ -12,10 +12,11 @@
 # comments). The dense skeleton and fused images stay at 64 px.
 # Epochs: the search's 40 everywhere but dense skeleton + AIS, which trains 80 (the schedule scaled
 # with it), measured ahead of AIS at 40 epochs on four held-out subjects (+2.8 +- 1.6 SE: part comment).
-# Trunk: the search's Lite0 everywhere but dense skeleton, which trains ImageNet Lite2, measured
-# ahead on three of four held-out subjects (+2.5 +- 2.5 SE: part comment).
+# Trunk: the search's Lite0 everywhere but the two dense skeleton rows, which train ImageNet Lite2,
+# measured ahead on three of four held-out subjects without AIS (+2.5 +- 2.5 SE) and on both tried
+# with AIS at 80 epochs (+7.5 / +0.9: part comments).
 # Measured wall times (one thread each, two parts side by side): sparse-skeleton 17 min,
-# sparse-skeleton-ais 50 min, dense-skeleton 23 min (Lite2), dense-skeleton-ais 11 min (80 epochs; the
+# sparse-skeleton-ais 50 min, dense-skeleton 23 min (Lite2), dense-skeleton-ais 13 min (80 epochs, Lite2; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.

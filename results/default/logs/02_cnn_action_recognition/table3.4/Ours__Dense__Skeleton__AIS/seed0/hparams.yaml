@@ -1,4 +1,4 @@
-arch: efficientnet_lite0
+arch: efficientnet_lite2
 dropout: null
 lr: 0.003
 lr_gamma: 0.1
