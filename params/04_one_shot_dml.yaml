@@ -47,6 +47,13 @@ search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
 # g and deg/s. Chosen on the search's validation classes (table 5_fused_scaling of the search part;
 # a test checks the choice against it).
 fused_scaling: per_modality    # thesis: whole_image
+# Inertial images (Tables 5.3-5.5's inertial training runs): the search's recipe at each size below on
+# inertial images of its validation classes (table 5_inertial_image_size of the search part). The IMU
+# samples at 50 Hz, ~3x the skeleton's frames, so 32 px columns drop most of its time detail: measured
+# (scripts/probe_one_shot_recipe.py, one thread) ResNet-18 random 20 ep 32 px 53.5 +- 11.1 %
+# (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
+inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
+modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
 # The fixed recipe (where `recipes` is empty): the default's is the search's choice, "ResNet-18
 # random, 32 px, 20 ep" (results/default/tables/5_recipe_search.md).
 trunk: resnet18                # "efficientnet_lite0/1/2" with weights_path "imagenet"

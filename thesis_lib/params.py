@@ -182,6 +182,8 @@ class OneShotDml(NotebookParams):
     search_val_classes: int  # auxiliary classes held out per search draw
     search_draws: list[int]  # held-out class draws of the search
     fused_scaling: Literal["whole_image", "per_modality"]  # the fused column's images (representations.scaling)
+    inertial_search_sizes: list[int]  # image sizes tried on inertial images after the search ([]: none)
+    modality_image_size: dict[str, int]  # image size by training modality where not image_size
     trunk: str  # "resnet18" or "efficientnet_lite0/1/2"
     weights_path: str | None  # "imagenet" (Lite wheels), a local state dict, or None (random init)
     image_size: int

@@ -195,6 +195,44 @@ def test_recipe_search_trains_and_scores_only_auxiliary_classes(tmp_path, monkey
     assert rows[0][:4] == ["a", "tiny_trunk (as built by the factory)", "16px", 1] and rows[0][7] == 20.0  # chance 1/5
 
 
+def test_image_size_search_scores_each_size_on_the_modalitys_auxiliary_images(tmp_path, monkeypatch):
+    ds = _synthetic_utd(tmp_path)
+    seen = []
+    real_images = dml.ImageBank.images
+
+    def spy(self, modality, kind, size, indices, fused_scaling="whole_image"):
+        seen.append((modality, size, set(np.asarray(ds.labels)[np.asarray(indices)])))
+        return real_images(self, modality, kind, size, indices, fused_scaling)
+
+    monkeypatch.setattr(dml.ImageBank, "images", spy)
+    # the base's own inertial size must not leak into the sizes under test
+    base = dml.RunSettings(TINY, image_size=16, modality_image_size={"inertial": 40})
+    res = dml.image_size_search(ds, base, [8, 16], val_classes=5, draws=(0,))
+    assert list(res) == [8, 16] and all(len(r.accuracies) == 1 for r in res.values())
+    assert [(m, n) for m, n, _ in seen] == [("inertial", 8), ("inertial", 16)]
+    assert all(classes <= set(range(23)) for _, _, classes in seen), "an evaluation class of the 23/4 row was used"
+    rows = dml.image_size_rows(res)
+    assert [r[0] for r in rows] == [8, 16] and rows[0][4] == 20.0  # chance 1/5
+
+
+def test_best_image_size_takes_the_highest_mean_then_the_smaller():
+    mk = lambda accs: dml.SearchResult(dml.Recipe("r"), accs, 1.0, "t", 0.1)
+    assert dml.best_image_size({32: mk([0.5, 0.6]), 64: mk([0.6, 0.7])}) == 64
+    assert dml.best_image_size({64: mk([0.6]), 32: mk([0.6])}) == 32
+
+
+def test_a_run_trains_at_its_training_modalitys_image_size():
+    settings = dml.RunSettings(TINY, image_size=32, modality_image_size={"inertial": 64})
+    by = {(s.modality, s.evaluation_modality): s for s in dml.TABLE_SPECS["5.5"]}
+    skl = next(s for s in dml.TABLE_SPECS["5.3"] if s.modality == "skeleton")
+    imu = next(s for s in dml.TABLE_SPECS["5.4"])
+    assert dml.spec_config(skl, settings, 0).image_size == 32
+    assert dml.spec_config(imu, settings, 0).image_size == 64
+    assert dml.spec_config(by[("inertial", "skeleton")], settings, 0).image_size == 64
+    assert dml.spec_config(by[("skeleton", "inertial")], settings, 0).image_size == 32
+    assert dml.RunSettings(TINY, image_size=32).image_size_for("inertial") == 32
+
+
 def test_best_recipe_takes_the_highest_mean_then_the_faster():
     mk = lambda name, accs, sec: dml.SearchResult(dml.Recipe(name), accs, sec, "t", 0.1)
     assert dml.best_recipe([mk("a", [0.5], 1), mk("b", [0.7], 9), mk("c", [0.6], 1)]).recipe.name == "b"
@@ -283,6 +321,12 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     # the fused column follows the committed fused-scaling measurement (highest validation accuracy)
     scaling = max(committed_table("5_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
     assert all(parts[name]["fused_scaling"] == scaling for name in ("search", "utd", "ntu"))
+    # the inertial runs' image size follows the committed size measurement (highest mean, tie: smaller)
+    sizes = committed_table("5_inertial_image_size")
+    size = min(sizes, key=lambda r: (-float(r["validation accuracy"]), int(r["image size (px)"])))["image size (px)"]
+    assert [int(r["image size (px)"]) for r in sizes] == parts["search"]["inertial_search_sizes"]
+    assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
+               for name in ("utd", "ntu"))
     # the two training parts cover the profile's tables once; the search part trains none
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
     assert parts["search"]["tables"] == [] and sorted(parts["utd"]["tables"] + parts["ntu"]["tables"]) == sorted(whole)

@@ -445,6 +445,13 @@ class RunSettings:
     epoch_factor: Mapping[str, float] = field(default_factory=lambda: dict(EPOCH_FACTOR))
     keep_embeddings: bool = True  # keep the first seed's evaluation embeddings (UMAP figures)
     fused_scaling: str = "whole_image"  # how the fused image's parts are scaled (representations.scaling)
+    # image size by *training* modality where it differs from ``image_size`` (e.g. the 50 Hz IMU's
+    # images, which lose their time detail at the skeleton's 32 px: :func:`image_size_search`)
+    modality_image_size: Mapping[str, int] = field(default_factory=dict)
+
+    def image_size_for(self, modality: str) -> int:
+        """The square input size of a run that trains on ``modality``'s images."""
+        return int(self.modality_image_size.get(modality, self.image_size))
 
 
 def lite_trunk(arch: str = "efficientnet_lite0", weights_path: str | None = "imagenet") -> Callable:
@@ -499,7 +506,7 @@ def spec_config(spec: OneShotSpec, settings: RunSettings, seed: int) -> MetricLe
         if getattr(spec, k) is not None:
             recipe[k] = getattr(spec, k)
     cfg = settings.config
-    changes: dict[str, Any] = {**recipe, "seed": int(seed), "image_size": int(settings.image_size)}
+    changes: dict[str, Any] = {**recipe, "seed": int(seed), "image_size": settings.image_size_for(spec.modality)}
     if spec.embedding_size is not None:
         changes["embedding_size"] = int(spec.embedding_size)
     factor = settings.epoch_factor.get(spec.table, 1)
@@ -583,7 +590,7 @@ def run(spec: OneShotSpec, dataset, settings: RunSettings, *, seeds: Sequence[in
     labels = np.asarray(dataset.labels, dtype=np.int64)
     train_mod = spec.modality
     eval_mod = spec.evaluation_modality or spec.modality
-    size = settings.image_size
+    size = settings.image_size_for(train_mod)  # the inter-modal evaluation images too: one model, one input size
     evaluated = np.concatenate([split.queries, split.references])
     base = dataclasses.replace(settings.config, image_size=size)
     use_val = base.selection == "val" and 1 <= settings.val_classes < len(split.auxiliary_classes) - 1
@@ -734,7 +741,7 @@ def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Se
         for d in draws:
             _, val = protocols.carve_validation_classes(split, labels, dataset.meta["subject"],
                                                         dataset.meta["replication"], val_classes, int(d))
-            images = bank.images(spec.modality, spec.kind, s.image_size,
+            images = bank.images(spec.modality, spec.kind, s.image_size_for(spec.modality),
                                  np.concatenate([val.auxiliary, val.queries, val.references]), s.fused_scaling)
             cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last")
             run_, _ = fit_spec(spec, images, labels, val, cfg)  # val: auxiliary = the rest, evaluation = held out
@@ -757,6 +764,34 @@ def fused_scaling_search(dataset, settings: RunSettings, *, val_classes: int, dr
 
 
 FUSED_SCALING_HEADER = ("scaling", "validation accuracy", "std over draws", "draws", "chance", "seconds")
+
+
+def image_size_search(dataset, settings: RunSettings, sizes: Sequence[int], *, modality: str = "inertial",
+                      val_classes: int, draws: Sequence[int] = (0,),
+                      bank: ImageBank | None = None) -> dict[int, SearchResult]:
+    """``settings``' recipe at each image size on ``modality``'s images of the search's validation
+    classes (``search_spec``'s auxiliary actions less ``val_classes``): the measurement behind the
+    profiles' ``modality_image_size`` (the recipe search itself runs on skeleton images)."""
+    spec = dataclasses.replace(search_spec(), modality=modality)
+    plain = dataclasses.replace(settings, modality_image_size={})  # the size under test, nothing else
+    return {int(n): recipe_search(spec, dataset, plain, [Recipe(f"{n} px", image_size=int(n),
+                                                                epochs=settings.config.max_epochs)],
+                                  val_classes=val_classes, draws=draws, bank=bank)[0] for n in sizes}
+
+
+IMAGE_SIZE_HEADER = ("image size (px)", "validation accuracy", "std over draws", "per draw", "chance", "seconds")
+
+
+def image_size_rows(results: Mapping[int, SearchResult]) -> list[list]:
+    """:func:`image_size_search` as a table (%): one row per size, each draw's accuracy beside the mean."""
+    return [[n, round(percent(r.mean), 1), round(percent(r.std), 1),
+             " / ".join(f"{percent(a):.1f}" for a in r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)]
+            for n, r in results.items()]
+
+
+def best_image_size(results: Mapping[int, SearchResult]) -> int:
+    """The size of the highest mean validation accuracy; a tie goes to the smaller (faster) size."""
+    return min(results, key=lambda n: (-round(results[n].mean, 6), n))
 
 
 def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
@@ -923,6 +958,7 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "ntu_protocol_rows", "cap_per_class", "utd_references", "simitate_split", "record_names", "regenerable", "split_for", "render_params",
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
            "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
-           "fused_scaling_search", "FUSED_SCALING_HEADER", "fused_scaling_rows",
+           "fused_scaling_search", "FUSED_SCALING_HEADER", "fused_scaling_rows", "image_size_search",
+           "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size",
            "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
            "DRAW_HEADER", "draw_rows", "UMAP_FIGURES", "umap_figures", "auxiliary_curves", "auxiliary_figure", "thesis_curves"]
