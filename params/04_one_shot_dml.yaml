@@ -32,7 +32,7 @@ draw_columns: ["Skl."]         # the Table 5.3 columns that get the draws
 # one thread beside another job: ResNet-18 random 32 px 3 ep 63.1 % (40 s), 10 ep 68.4 % (73 s),
 # 64 px 10 ep 58.0 %, 64 px 20 ep 66.9 % (239 s; bf16 60.0 %, 212 s), Lite0 ImageNet 64 px 20 ep
 # 62.7 % (321 s), Lite2 ImageNet 64 px 20 ep 60.6 % (440 s): the draws differ by up to 20 pp, more
-# than the recipes do, hence 3 draws here.
+# than the recipes do, hence several draws here.
 recipes:                       # candidates (one_shot.Recipe: name, trunk, weights_path, image_size, epochs, any config field)
   - {name: "ResNet-18 random, 32 px, 3 ep", trunk: resnet18, image_size: 32, epochs: 3}
   - {name: "ResNet-18 random, 32 px, 10 ep", trunk: resnet18, image_size: 32, epochs: 10}
@@ -40,7 +40,13 @@ recipes:                       # candidates (one_shot.Recipe: name, trunk, weigh
   - {name: "ResNet-18 random, 64 px, 20 ep", trunk: resnet18, image_size: 64, epochs: 20}
   - {name: "Lite0 ImageNet, 64 px, 20 ep", trunk: efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 20}
 search_val_classes: 8          # auxiliary actions held out per draw (15 train)
-search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
+# The choice (one_shot.best_recipe): the first listed candidate within one standard error of the best
+# mean, the SE of the paired per-draw differences (the one-standard-error rule,
+# thesis_lib/experiments/selection.py); candidates are listed cheapest first. Six draws, since three
+# ranked the two leaders in opposite orders on two machines while six tie them (Lite0 ImageNet 64 px
+# minus ResNet-18 32 px 20 ep: +0.6 +- 3.2 pp, scripts/probe_one_shot_recipe.py).
+search_draws: [0, 1, 2, 3, 4, 5]  # held-out draws (carve_validation_classes seeds)
+modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial image-size tables' draws (as measured)
 # The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
 # [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's
 # scaling over the whole image, which leaves the skeleton ~1 % of the colour range next to the IMU's

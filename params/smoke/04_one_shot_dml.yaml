@@ -8,6 +8,7 @@ epochs: 1
 recipes: [{name: tiny, image_size: 32, epochs: 1}]  # one candidate, so the search code runs
 search_val_classes: 2
 search_draws: [0]
+modality_search_draws: [0]
 inertial_search_sizes: [32]    # the size search's code, once
 modality_image_size: {}
 utd_per_class: 2

@@ -8,6 +8,7 @@ import pytest
 from thesis_lib.data import one_shot as P
 from thesis_lib.data import registry, splits
 from thesis_lib.experiments import one_shot as dml
+from thesis_lib.experiments.selection import one_standard_error_choice
 from thesis_lib.experiments.base import Cell
 from thesis_lib.thesis.tables import load_tables
 from thesis_lib.training.metric_learning import MetricLearningConfig
@@ -192,7 +193,7 @@ def test_recipe_search_trains_and_scores_only_auxiliary_classes(tmp_path, monkey
         assert len(split.evaluation_classes) == 5 and not set(split.evaluation_classes) & set(split.auxiliary_classes)
     assert seen[0].evaluation_classes != seen[1].evaluation_classes  # two held-out draws
     rows = dml.search_rows(res)
-    assert rows[0][:4] == ["a", "tiny_trunk (as built by the factory)", "16px", 1] and rows[0][7] == 20.0  # chance 1/5
+    assert rows[0][:4] == ["a", "tiny_trunk (as built by the factory)", "16px", 1] and rows[0][8] == 20.0  # chance 1/5
 
 
 def test_image_size_search_scores_each_size_on_the_modalitys_auxiliary_images(tmp_path, monkeypatch):
@@ -233,10 +234,17 @@ def test_a_run_trains_at_its_training_modalitys_image_size():
     assert dml.RunSettings(TINY, image_size=32).image_size_for("inertial") == 32
 
 
-def test_best_recipe_takes_the_highest_mean_then_the_faster():
-    mk = lambda name, accs, sec: dml.SearchResult(dml.Recipe(name), accs, sec, "t", 0.1)
+def test_best_recipe_takes_the_first_listed_within_one_paired_standard_error():
+    mk = lambda name, accs, sec: dml.SearchResult(dml.Recipe(name, image_size=16, epochs=1), accs, sec, "t", 0.2)
+    # one draw: no standard error, so only the best (or an exact tie, listed first) qualifies
     assert dml.best_recipe([mk("a", [0.5], 1), mk("b", [0.7], 9), mk("c", [0.6], 1)]).recipe.name == "b"
-    assert dml.best_recipe([mk("slow", [0.7], 9), mk("fast", [0.7], 2)]).recipe.name == "fast"
+    assert dml.best_recipe([mk("first", [0.7], 9), mk("second", [0.7], 2)]).recipe.name == "first"
+    # paired gaps of 0.02 +- 0.03 SE: the cheaper, first-listed recipe stands; a steady lead of 0.05 wins
+    noisy = [mk("cheap", [0.60, 0.70, 0.65], 1), mk("costly", [0.67, 0.66, 0.68], 9)]
+    assert dml.best_recipe(noisy).recipe.name == "cheap"
+    steady = [mk("cheap", [0.60, 0.70, 0.65], 1), mk("costly", [0.65, 0.75, 0.70], 9)]
+    assert dml.best_recipe(steady).recipe.name == "costly"
+    assert dml.best_image_size({64: mk("64", [0.62, 0.69, 0.66], 2), 32: mk("32", [0.60, 0.70, 0.65], 1)}) == 32
 
 
 def test_ntu_protocol_sizes_are_exact_from_the_statistics(real_dataset):
@@ -306,8 +314,9 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
 
     parts = PR.load_parts("04_one_shot_dml", "default")
     rows = committed_table("5_recipe_search")
-    # best_recipe's rule: highest mean, a tie to the faster
-    best = min(rows, key=lambda r: (-float(r["validation accuracy"]), float(r["seconds"])))
+    # best_recipe's rule on the committed per-draw accuracies: the first listed within one paired SE of the best
+    per_draw = [[float(a) for a in r["per draw"].split(" / ")] for r in rows]
+    best = rows[one_standard_error_choice(per_draw)]
     searched = {r["name"]: dml.Recipe.from_params(r) for r in parts["search"]["recipes"]}
     assert set(searched) == {r["recipe"] for r in rows}
     recipe = searched[best["recipe"]]
@@ -323,8 +332,9 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     assert all(parts[name]["fused_scaling"] == scaling for name in ("search", "utd", "ntu"))
     # the inertial runs' image size follows the committed size measurement (highest mean, tie: smaller)
     sizes = committed_table("5_inertial_image_size")
-    size = min(sizes, key=lambda r: (-float(r["validation accuracy"]), int(r["image size (px)"])))["image size (px)"]
-    assert [int(r["image size (px)"]) for r in sizes] == parts["search"]["inertial_search_sizes"]
+    sizes = sorted(sizes, key=lambda r: int(r["image size (px)"]))  # smallest first, as best_image_size
+    size = sizes[one_standard_error_choice([[float(a) for a in r["per draw"].split(" / ")] for r in sizes])]["image size (px)"]
+    assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["search"]["inertial_search_sizes"])
     assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
                for name in ("utd", "ntu"))
     # the two training parts cover the profile's tables once; the search part trains none

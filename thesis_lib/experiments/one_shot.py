@@ -58,6 +58,7 @@ from ..data.one_shot import OneShotSplit
 from ..training.classification import mean_std
 from ..training.metric_learning import MetricLearningConfig, OneShotRunResult
 from .base import Cell, RowSpec, percent
+from .selection import one_standard_error_choice
 
 METHODS = ("sl_dml", "skeleton_dml")
 #: The loss recipe of each method (§5.3.4, §5.4.4, §5.5.1).
@@ -790,8 +791,10 @@ def image_size_rows(results: Mapping[int, SearchResult]) -> list[list]:
 
 
 def best_image_size(results: Mapping[int, SearchResult]) -> int:
-    """The size of the highest mean validation accuracy; a tie goes to the smaller (faster) size."""
-    return min(results, key=lambda n: (-round(results[n].mean, 6), n))
+    """The smallest size within one paired standard error of the highest mean validation accuracy
+    (the rule of :func:`best_recipe`, smaller sizes being cheaper)."""
+    sizes = sorted(results)
+    return sizes[one_standard_error_choice([results[n].accuracies for n in sizes])]
 
 
 def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
@@ -800,20 +803,22 @@ def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
              round(r.seconds, 1)] for sc, r in results.items()]
 
 
-SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "std over draws", "draws", "chance",
-                 "seconds")
+SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "std over draws", "per draw", "draws",
+                 "chance", "seconds")
 
 
 def search_rows(results: Sequence[SearchResult]) -> list[list]:
     """The search as a table (%): one row per recipe."""
     return [[r.recipe.name, r.trunk, f"{r.recipe.image_size}px", r.recipe.epochs, round(percent(r.mean), 1),
-             round(percent(r.std), 1), len(r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)]
-            for r in results]
+             round(percent(r.std), 1), " / ".join(f"{percent(a):.1f}" for a in r.accuracies), len(r.accuracies),
+             round(percent(r.chance), 1), round(r.seconds, 1)] for r in results]
 
 
 def best_recipe(results: Sequence[SearchResult]) -> SearchResult:
-    """The highest mean validation accuracy; a tie goes to the faster (then the earlier) recipe."""
-    return min(results, key=lambda r: (-round(r.mean, 6), r.seconds))
+    """The first listed recipe within one paired standard error of the highest mean validation
+    accuracy (:func:`~thesis_lib.experiments.selection.one_standard_error_choice`): a lead smaller
+    than the held-out draws' noise does not pick a costlier recipe."""
+    return results[one_standard_error_choice([r.accuracies for r in results])]
 
 
 # -- cells and tables -----------------------------------------------------------------------------
