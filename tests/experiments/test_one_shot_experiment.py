@@ -307,6 +307,9 @@ def test_umap_figure_marks_references():
     assert labels[:3] == ["a", "b", "c"] and "reference" in labels[-1]
 
 
+TRAINING_PARTS = ("utd", "transfer", "ntu")  # the default's parts after the search
+
+
 def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
     # The default runs the search in its own part and writes its choice into the parameters, so
     # the other parts need not repeat it: this fails when the search's record and the parameters part.
@@ -320,7 +323,7 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     searched = {r["name"]: dml.Recipe.from_params(r) for r in parts["search"]["recipes"]}
     assert set(searched) == {r["recipe"] for r in rows}
     recipe = searched[best["recipe"]]
-    for name in ("utd", "ntu"):
+    for name in TRAINING_PARTS:
         p = parts[name]
         assert p["recipes"] == [], name
         assert (p["trunk"], p["weights_path"]) == ((recipe.trunk, recipe.weights_path) if recipe.trunk
@@ -329,14 +332,15 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         assert all(p[k] == v for k, v in recipe.fields.items()), name
     # the fused column follows the committed fused-scaling measurement (highest validation accuracy)
     scaling = max(committed_table("5_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
-    assert all(parts[name]["fused_scaling"] == scaling for name in ("search", "utd", "ntu"))
+    assert all(parts[name]["fused_scaling"] == scaling for name in ("search",) + TRAINING_PARTS)
     # the inertial runs' image size follows the committed size measurement (highest mean, tie: smaller)
     sizes = committed_table("5_inertial_image_size")
     sizes = sorted(sizes, key=lambda r: int(r["image size (px)"]))  # smallest first, as best_image_size
     size = sizes[one_standard_error_choice([[float(a) for a in r["per draw"].split(" / ")] for r in sizes])]["image size (px)"]
     assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["search"]["inertial_search_sizes"])
     assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
-               for name in ("utd", "ntu"))
-    # the two training parts cover the profile's tables once; the search part trains none
+               for name in TRAINING_PARTS)
+    # the training parts cover the profile's tables once; the search part trains none
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
-    assert parts["search"]["tables"] == [] and sorted(parts["utd"]["tables"] + parts["ntu"]["tables"]) == sorted(whole)
+    assert set(parts) == {"search"} | set(TRAINING_PARTS) and parts["search"]["tables"] == []
+    assert sorted(t for name in TRAINING_PARTS for t in parts[name]["tables"]) == sorted(whole)
