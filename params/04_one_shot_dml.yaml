@@ -60,8 +60,9 @@ fused_scaling: per_modality    # thesis: whole_image
 # (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
 inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
 modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
-# The fixed recipe (where `recipes` is empty): the default's is the search's choice, "ResNet-18
-# random, 32 px, 20 ep" (results/default/tables/5_recipe_search.md).
+# The fixed recipe (where `recipes` is empty). The default's training parts carry the search's
+# choice in params/default/04_one_shot_dml.yaml ("ResNet-18 random, 32 px, 10 ep" since the six-draw
+# search; "... 20 ep", the three-draw search's choice, below).
 trunk: resnet18                # "efficientnet_lite0/1/2" with weights_path "imagenet"
 weights_path: null             # null: random init; "imagenet" for the Lite wheels; or a local state dict
 image_size: 32                 # px (square); the thesis' 224 is too slow for a CPU

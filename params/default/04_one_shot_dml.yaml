@@ -6,7 +6,17 @@
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: []}                                             # the recipe search alone, ~18 min
-  utd: {tables: ["5.3"], recipes: []}                              # real UTD-MHAD, Table 5.3 + the class draws
-  transfer: {tables: ["5.4", "5.5"], recipes: []}                  # real UTD-MHAD, inter-joint and inter-modal
-  ntu: {tables: ["5.1", "5.6", "5.7", "5.8", "5.10"], recipes: []}  # NTU-120 stand-in + Table 5.6 status, ~10 min
+  search: {tables: []}             # the recipe search, fused scaling and inertial sizes, 57 min
+  # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
+  # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
+  # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
+  # search trains; it is left as it is, since the search part inherits it and a change would stale it.
+  utd: &train                      # real UTD-MHAD, Table 5.3 + the class draws
+    tables: ["5.3"]
+    recipes: []
+    trunk: resnet18
+    weights_path: null
+    image_size: 32
+    epochs: 10
+  transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal
+  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status
