@@ -32,7 +32,7 @@ draw_columns: ["Skl."]         # the Table 5.3 columns that get the draws
 # one thread beside another job: ResNet-18 random 32 px 3 ep 63.1 % (40 s), 10 ep 68.4 % (73 s),
 # 64 px 10 ep 58.0 %, 64 px 20 ep 66.9 % (239 s; bf16 60.0 %, 212 s), Lite0 ImageNet 64 px 20 ep
 # 62.7 % (321 s), Lite2 ImageNet 64 px 20 ep 60.6 % (440 s): the draws differ by up to 20 pp, more
-# than the recipes do, hence 3 draws here.
+# than the recipes do, hence several draws here.
 recipes:                       # candidates (one_shot.Recipe: name, trunk, weights_path, image_size, epochs, any config field)
   - {name: "ResNet-18 random, 32 px, 3 ep", trunk: resnet18, image_size: 32, epochs: 3}
   - {name: "ResNet-18 random, 32 px, 10 ep", trunk: resnet18, image_size: 32, epochs: 10}
@@ -40,15 +40,29 @@ recipes:                       # candidates (one_shot.Recipe: name, trunk, weigh
   - {name: "ResNet-18 random, 64 px, 20 ep", trunk: resnet18, image_size: 64, epochs: 20}
   - {name: "Lite0 ImageNet, 64 px, 20 ep", trunk: efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 20}
 search_val_classes: 8          # auxiliary actions held out per draw (15 train)
-search_draws: [0, 1, 2]        # held-out draws (carve_validation_classes seeds)
+# The choice (one_shot.best_recipe): the first listed candidate within one standard error of the best
+# mean, the SE of the paired per-draw differences (the one-standard-error rule,
+# thesis_lib/experiments/selection.py); candidates are listed cheapest first. Six draws, since three
+# ranked the two leaders in opposite orders on two machines while six tie them (Lite0 ImageNet 64 px
+# minus ResNet-18 32 px 20 ep: +0.6 +- 3.2 pp, scripts/probe_one_shot_recipe.py).
+search_draws: [0, 1, 2, 3, 4, 5]  # held-out draws (carve_validation_classes seeds)
+modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial image-size tables' draws (as measured)
 # The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
 # [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's
 # scaling over the whole image, which leaves the skeleton ~1 % of the colour range next to the IMU's
 # g and deg/s. Chosen on the search's validation classes (table 5_fused_scaling of the search part;
 # a test checks the choice against it).
 fused_scaling: per_modality    # thesis: whole_image
-# The fixed recipe (where `recipes` is empty): the default's is the search's choice, "ResNet-18
-# random, 32 px, 20 ep" (results/default/tables/5_recipe_search.md).
+# Inertial images (Tables 5.3-5.5's inertial training runs): the search's recipe at each size below on
+# inertial images of its validation classes (table 5_inertial_image_size of the search part). The IMU
+# samples at 50 Hz, ~3x the skeleton's frames, so 32 px columns drop most of its time detail: measured
+# (scripts/probe_one_shot_recipe.py, one thread) ResNet-18 random 20 ep 32 px 53.5 +- 11.1 %
+# (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
+inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
+modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
+# The fixed recipe (where `recipes` is empty). The default's training parts carry the search's
+# choice in params/default/04_one_shot_dml.yaml ("ResNet-18 random, 32 px, 10 ep" since the six-draw
+# search; "... 20 ep", the three-draw search's choice, below).
 trunk: resnet18                # "efficientnet_lite0/1/2" with weights_path "imagenet"
 weights_path: null             # null: random init; "imagenet" for the Lite wheels; or a local state dict
 image_size: 32                 # px (square); the thesis' 224 is too slow for a CPU
