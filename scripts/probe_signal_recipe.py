@@ -118,6 +118,9 @@ chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two s
 - ``--row "Ours (Dense, Skeleton, AIS)" --epochs 80 --subjects 1 7`` (at 4ea0ff1, one thread, beside
   notebook 04's search): 96.3 / 97.2 against Lite0's 88.8 / 96.3 at 80 epochs (paired +7.5 / +0.9:
   ahead on both), ~600 s per fold. The default's dense-skeleton-ais part trains Lite2 since.
+- ``--row "Ours (Sparse, Skeleton, AIS)" --image-size 128 --subjects 1 7`` (at 95f2f09, 40 epochs, beside
+  notebook 04's parts): 87.9 / 88.9 against Lite0's 88.8 / 87.0 (paired -0.9 / +1.9), ~870-1,140 s per
+  fold: no clear gain from the trunk, so Lite0 stays for the sparse skeleton + AIS row.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
