@@ -11,12 +11,12 @@ parts:
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
   # search trains; it is left as it is, since the search part inherits it and a change would stale it.
-  utd: &train                      # real UTD-MHAD, Table 5.3 + the class draws
+  utd: &train                      # real UTD-MHAD, Table 5.3 + the class draws, 41 min
     tables: ["5.3"]
     recipes: []
     trunk: resnet18
     weights_path: null
     image_size: 32
     epochs: 10
-  transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal
-  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status
+  transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 17 min
+  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status, 12 min
