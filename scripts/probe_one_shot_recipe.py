@@ -44,6 +44,13 @@ the first machine: 70.6 and 63.0), so the baselines below are this machine's:
   25.4 +- 3.0 at 128 px, against 42.8 for the trained ResNet-18 of the first list. At these sizes ImageNet features
   alone separate these images' classes poorly, so they do not explain by themselves how the thesis's
   near-frozen fine-tune (RMSprop lr 1e-6, 224 px, untested here) reaches 59.4 % with 3 auxiliary classes.
+
+Measured at becc05f on the same machine (one thread, beside a probe job), the search's chosen recipe
+at the inertial images' size: inertial images, 15 train / 8 held out, ResNet-18 random 10 ep at 64 px
+59.5 +- 16.0 (77.7 / 53.3 / 47.6, 257 s; the search's inertial-size table to the digit), at 128 px
+58.8 +- 12.0 (69.6 / 45.9 / 60.9, 1294 s; paired -8.1 / -7.4 / +13.3). Unlike Chapter 3's inertial
+rows, the one-shot inertial images gain nothing from 128 px, at 5x the time: resolution does not
+explain the inertial column's gap to the thesis (4-29 pp in Table 5.3).
 """
 import argparse
 import dataclasses

@@ -105,7 +105,12 @@ machine (one thread each, two side by side; each compared with the same machine'
 - ``--row "Ours (Sparse, Skeleton, AIS)" --subjects 1 7 --image-size 128 --epochs 80`` (at 5af410e):
   90.7 / 84.3 against 88.8 / 87.0 with AIS at 40 epochs (+1.9 / -2.7) and 91.6 / 82.4 without AIS at
   40 (-0.9 / +1.9), ~1,960-1,990 s per fold beside another job: unlike dense skeleton, two folds show
-  no clear gain from the longer schedule for this row.
+  no clear gain from the longer schedule for this row. Folds 3 / 5 (at becc05f, one thread, beside
+  notebook 04's utd part and CI): 95.4 / 88.9 against 89.8 / 80.6 with AIS at 40 epochs (+5.6 / +8.3)
+  and 89.8 / 86.1 without AIS at 40 (+5.6 / +2.8), ~1,380-1,740 s per fold. Over four folds AIS at 80
+  epochs gives 90.7 / 95.4 / 88.9 / 84.3, mean 89.8 +- 4.6, against AIS at 40 +3.3 +- 2.4 SE (beyond
+  one SE, not two) and no AIS at 40 +2.4 +- 1.4 SE: the candidate for the row's gap (4.1 pp on the
+  test split), at twice the part's 50 min, so it needs the part split in two before it can be run.
 Trunk (``--set arch=efficientnet_lite2``: ImageNet Lite2, B2's depth and width, in place of the
 chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two side by side:
 - ``--row "Ours (Dense, Skeleton)"``, 64 px, four folds: 89.7 / 90.7 / 93.5 / 93.5, mean 91.9 +- 1.7,
