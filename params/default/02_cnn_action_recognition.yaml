@@ -38,8 +38,11 @@ parts:
     fused_ablation_seeds: []
     basic_motions: false
     threads: 1
-  sparse-skeleton-ais:             # 3 runs at 128 px; 80 epochs not measured ahead here (+1.9 / -2.7 on
-    <<: *train                     # held-out subjects 1 / 7: scripts/probe_signal_recipe.py docstring)
+  # 80 epochs measured ahead of 40 on held-out subjects 1/3/5/7 (+1.9 / +5.6 / +8.3 / -2.7, +3.3 +- 2.4
+  # SE: scripts/probe_signal_recipe.py docstring), but 3 runs would take ~1 h 40 min, past the hour a
+  # part may take: it waits for a part that can split one row's seeds.
+  sparse-skeleton-ais:             # 3 runs at 128 px
+    <<: *train
     rows: ["Ours (Sparse, Skeleton, AIS)"]
   # Dense skeleton with ImageNet Lite2 (B2's depth and width, the closer stand-in for the thesis's
   # B2) instead of the search's Lite0: on held-out subjects 1/3/5/7 (probe_signal_recipe.py --row
