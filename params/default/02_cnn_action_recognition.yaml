@@ -25,19 +25,24 @@ parts:
   search: {rows: [], threads: 1}   # recipe search + fused-scaling ablation + BasicMotions, ~30 min
   # The skeleton rows in four parts (one of 1 h 57 min before), so that each fits the hour and a
   # schedule change for one row stales only its part.
-  sparse-skeleton: &train          # 1 run at 128 px
-    rows: ["Ours (Sparse, Skeleton)"]
-    recipes: []
-    arch: efficientnet_lite0
-    weights_path: imagenet
-    epochs: 40
-    lr: 0.003
-    weight_decay: 0.05
-    image_size: {sparse: 128, dense: 64}   # sparse skeleton at 128 px (header: measured on held-out subjects)
-    fused_scaling: per_modality
-    fused_ablation_seeds: []
-    basic_motions: false
-    threads: 1
+  # Sparse skeleton: 3 runs at 128 px, though Table 3.11 does not repeat the row: its 1 seed lay
+  # 2.0 pp below the thesis, the target's edge, so 3 seeds tell whether it is inside. The anchor
+  # `train` is the inner mapping, so the other parts do not inherit the seeds.
+  sparse-skeleton:
+    <<: &train
+      rows: ["Ours (Sparse, Skeleton)"]
+      recipes: []
+      arch: efficientnet_lite0
+      weights_path: imagenet
+      epochs: 40
+      lr: 0.003
+      weight_decay: 0.05
+      image_size: {sparse: 128, dense: 64}   # sparse skeleton at 128 px (header: measured on held-out subjects)
+      fused_scaling: per_modality
+      fused_ablation_seeds: []
+      basic_motions: false
+      threads: 1
+    non_headline_seeds: null       # null: the base's `seeds` (3)
   # 80 epochs measured ahead of 40 on held-out subjects 1/3/5/7 (+1.9 / +5.6 / +8.3 / -2.7, +3.3 +- 2.4
   # SE: scripts/probe_signal_recipe.py docstring), but 3 runs would take ~1 h 40 min, past the hour a
   # part may take: it waits for a part that can split one row's seeds.
