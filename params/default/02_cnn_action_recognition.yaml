@@ -43,12 +43,25 @@ parts:
       basic_motions: false
       threads: 1
     non_headline_seeds: null       # null: the base's `seeds` (3)
-  # 80 epochs measured ahead of 40 on held-out subjects 1/3/5/7 (+1.9 / +5.6 / +8.3 / -2.7, +3.3 +- 2.4
-  # SE: scripts/probe_signal_recipe.py docstring), but 3 runs would take ~1 h 40 min, past the hour a
-  # part may take: it waits for a part that can split one row's seeds.
-  sparse-skeleton-ais:             # 3 runs at 128 px
+  # Sparse skeleton + AIS: 80 epochs, measured ahead of 40 on held-out subjects 1/3/5/7 (+1.9 / +5.6 /
+  # +8.3 / -2.7, +3.3 +- 2.4 SE: scripts/probe_signal_recipe.py docstring). Its 3 runs take ~1 h 40 min,
+  # past the hour a part may take, so each seed is a part of its own (~35 min); `compare` pools the
+  # three parts' cells into the row's mean and std over seeds 0-2 (thesis_lib/thesis/shards.py).
+  sparse-skeleton-ais-s0:          # seed 0 of 3, 128 px, 80 epochs
     <<: *train
     rows: ["Ours (Sparse, Skeleton, AIS)"]
+    epochs: 80
+    seeds: [0]
+  sparse-skeleton-ais-s1:          # seed 1 of 3
+    <<: *train
+    rows: ["Ours (Sparse, Skeleton, AIS)"]
+    epochs: 80
+    seeds: [1]
+  sparse-skeleton-ais-s2:          # seed 2 of 3
+    <<: *train
+    rows: ["Ours (Sparse, Skeleton, AIS)"]
+    epochs: 80
+    seeds: [2]
   # Dense skeleton with ImageNet Lite2 (B2's depth and width, the closer stand-in for the thesis's
   # B2) instead of the search's Lite0: on held-out subjects 1/3/5/7 (probe_signal_recipe.py --row
   # "Ours (Dense, Skeleton)" --set arch=efficientnet_lite2, at 3f3e81f) 89.7 / 90.7 / 93.5 / 93.5,

@@ -154,8 +154,9 @@ def _measured_sizes(rows, search_size):
 
 # The rows the default trains 80 epochs instead of the search's 40, each measured ahead on held-out
 # training subjects (scripts/probe_signal_recipe.py --epochs 80, four folds: dense skeleton + AIS
-# +2.8 +- 1.6 SE against 40 epochs), keyed by (representation, modality, AIS) like AT_128.
-AT_80_EPOCHS = {("dense", "skeleton", True)}
+# +2.8 +- 1.6 SE, sparse skeleton + AIS at 128 px +3.3 +- 2.4 SE against 40 epochs), keyed by
+# (representation, modality, AIS) like AT_128.
+AT_80_EPOCHS = {("dense", "skeleton", True), ("sparse", "skeleton", True)}
 
 
 # The rows the default trains with ImageNet Lite2 instead of the search's trunk, measured ahead on
@@ -180,7 +181,8 @@ def _measured_epochs(rows, search_epochs):
 
 def test_measured_exceptions_are_per_row_and_refuse_a_mixed_part():
     assert _measured_epochs(["Ours (Dense, Skeleton, AIS)"], 40) == 80
-    assert _measured_epochs(["Ours (Sparse, Skeleton, AIS)"], 40) == 40
+    assert _measured_epochs(["Ours (Sparse, Skeleton, AIS)"], 40) == 80
+    assert _measured_epochs(["Ours (Sparse, Inertial, AIS)"], 40) == 40
     assert _measured_sizes(["Ours (Dense, Inertial)"], 64) == {"sparse": 64, "dense": 128}
     with pytest.raises(AssertionError, match="80 epochs"):
         _measured_epochs(["Ours (Dense, Skeleton)", "Ours (Dense, Skeleton, AIS)"], 40)
@@ -213,6 +215,15 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         assert p["arch"] == _measured_arch(p["rows"], recipe.fields["arch"]), name
         assert all(p[k] == v for k, v in recipe.fields.items() if k != "arch"), name
         assert p["fused_scaling"] == scaling, name
-    # the training parts cover Table 3.4's 12 rows once; the search part trains none of them
-    rows = [r for name in training for r in parts[name]["rows"]]
+    # the training parts cover Table 3.4's 12 rows; the search part trains none of them
+    rows = {r for name in training for r in parts[name]["rows"]}
     assert parts["search"]["rows"] == [] and sorted(rows) == sorted(s.row for s in si.TABLE_ROWS["3.4"])
+    # a row in several parts is split by seed (each part that row alone, the seeds disjoint and
+    # together the base's), so that compare pools them (thesis_lib/thesis/shards.py) into one cell
+    base_seeds = PR.load_params("02_cnn_action_recognition", "default")["seeds"]
+    for row in rows:
+        owners = [name for name in training if row in parts[name]["rows"]]
+        if len(owners) > 1:
+            assert all(parts[name]["rows"] == [row] for name in owners), owners
+            seeds = [s for name in owners for s in parts[name]["seeds"]]
+            assert sorted(seeds) == sorted(base_seeds), (row, owners, seeds)

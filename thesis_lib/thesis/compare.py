@@ -47,6 +47,7 @@ from ..data.pku_mmd_videos import SUBSET_SUFFIX
 from ..experiments.base import KINDS
 from ..outputs import LONG_COLUMNS, SOURCES, _csv_text, atomic_write_bytes, markdown_table
 from . import findings as thesis_findings
+from .shards import pool_seed_shards
 from .tables import ThesisTable, load_tables, table_sort_key
 
 CELL_COLUMNS = ("row", "column", "thesis", "regenerated", "std", "delta", "kind", "unit", "source", "seeds")
@@ -93,8 +94,13 @@ class RegeneratedCell:
     note: str
     profile: str
     revision: str
-    notebook: str
+    notebook: str  # ", "-joined where seed shards were pooled (:mod:`thesis_lib.thesis.shards`)
     origin: str  # "<file>:<line>"
+
+    @property
+    def notebook_names(self) -> tuple[str, ...]:
+        """The notebook (part) names that wrote the cell: more than one for pooled seed shards."""
+        return tuple(self.notebook.split(", "))
 
 
 def _float(text: str, path: Path, where: str, what: str, optional: bool = False) -> float | None:
@@ -227,11 +233,11 @@ class TableComparison:
 
     @property
     def notebooks(self) -> list[str]:
-        return sorted({r.notebook for r in self.regenerated})
+        return sorted({n for r in self.regenerated for n in r.notebook_names})
 
     @property
     def revisions(self) -> list[str]:
-        return sorted({r.revision for r in self.regenerated})
+        return sorted({v for r in self.regenerated for v in r.revision.split(", ")})
 
     @property
     def file_stem(self) -> str:
@@ -506,8 +512,9 @@ def compare(profile: str, base: str | Path | None = None, tables_path: str | Pat
     check_profile(profile)
     root = results_dir(profile, base)
     tables = load_tables(tables_path)
-    regenerated = read_regenerated(root)
+    regenerated, shard_warnings = pool_seed_shards(read_regenerated(root), root)
     comparisons, warnings = build_comparisons(tables, regenerated, profile)
+    warnings = shard_warnings + warnings
     revision = git_revision()
     checks = thesis_findings.check_all(tables, regenerated, thesis_findings.epoch_budgets(root / "tables"))
     # nothing regenerated that a finding orders: no findings table

@@ -184,7 +184,10 @@ def check(finding: Finding, thesis: Mapping[str, ThesisTable], regenerated: Mapp
             c = regenerated.get(r.key())
             if c is None:
                 continue
-            e = budgets.get((c.notebook, r.table, r.row), budgets.get((c.notebook, None, r.row)))
+            # pooled seed shards: the parts share the row's budget, the first part found gives it
+            e = next((budgets.get((nb, r.table, r.row), budgets.get((nb, None, r.row)))
+                      for nb in getattr(c, "notebook_names", (c.notebook,))
+                      if (nb, r.table, r.row) in budgets or (nb, None, r.row) in budgets), None)
             if e is not None:
                 epochs[r.row] = e
         if len(set(epochs.values())) > 1:

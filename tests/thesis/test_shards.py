@@ -1,0 +1,85 @@
+"""thesis_lib.thesis.shards: one row trained in several parts, each on its own seeds, pooled."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from thesis_lib.experiments.base import Cell
+from thesis_lib.outputs import Outputs
+from thesis_lib.thesis.compare import compare
+from thesis_lib.thesis.shards import pooled_mean_std
+
+PROFILE = "smoke"
+ROW = "Ours (Sparse, Skeleton, AIS)"
+
+
+def _part(base, name, values, seeds, recorded=True, row=ROW):
+    """A part's regenerated cell over ``values`` (one per seed, as a notebook writes it: mean,
+    sample std, count) and its executed notebook recording ``seeds``."""
+    out = Outputs(name, PROFILE, base=base)
+    std = float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
+    out.cells([Cell("3.4", row, "Accuracy", float(np.mean(values)), "result", "%", "real", std=std,
+                    seeds=len(values))])
+    nb = base / PROFILE / "notebooks"
+    nb.mkdir(parents=True, exist_ok=True)
+    meta = {"thesis_lib": {"parameters": {"seeds": list(seeds)}}} if recorded else {}
+    (nb / f"{name}.ipynb").write_text(json.dumps({"metadata": meta, "cells": []}))
+
+
+def _row(base, row=ROW):
+    with open(base / PROFILE / "tables" / "table_3.4.csv", newline="") as f:
+        return [r for r in csv.DictReader(f) if r["row"] == row]
+
+
+@pytest.mark.parametrize("groups", [[[90.0], [86.0], [85.5]], [[90.0, 88.0], [86.0]], [[1.0, 2.0, 4.0], [8.0, 16.0]]])
+def test_pooled_mean_and_std_equal_those_of_the_union(groups):
+    parts = [(len(g), float(np.mean(g)), float(np.std(g, ddof=1)) if len(g) > 1 else 0.0) for g in groups]
+    union = [v for g in groups for v in g]
+    mean, std = pooled_mean_std(parts)
+    assert mean == pytest.approx(np.mean(union)) and std == pytest.approx(np.std(union, ddof=1))
+    assert pooled_mean_std([(1, 5.0, None)]) == (5.0, 0.0)
+    with pytest.raises(ValueError, match="at least one"):
+        pooled_mean_std([(0, 5.0, None), (1, 2.0, None)])
+
+
+def test_three_one_seed_parts_pool_into_one_cell_over_three_seeds(tmp_path):
+    for seed, value in enumerate([90.0, 86.0, 85.5]):
+        _part(tmp_path, f"02_test.shard-s{seed}", [value], [seed])
+    report = compare(PROFILE, base=tmp_path).read_text()
+    (row,) = _row(tmp_path)
+    assert float(row["regenerated"]) == pytest.approx(np.mean([90.0, 86.0, 85.5]))
+    assert float(row["std"]) == pytest.approx(np.std([90.0, 86.0, 85.5], ddof=1)) and row["seeds"] == "3"
+    assert "not pooled" not in report and "regenerated twice" not in report
+    # every part is named where the table is shown
+    assert all(f"02_test.shard-s{s}" in report for s in range(3))
+
+
+def test_overlapping_seeds_unrecorded_seeds_or_a_wrong_count_are_not_pooled(tmp_path):
+    _part(tmp_path, "02_test.a", [90.0], [0])
+    _part(tmp_path, "02_test.b", [86.0], [0])  # the same seed twice: a rerun, not a shard
+    report = compare(PROFILE, base=tmp_path).read_text()
+    assert "not pooled as seed shards: their `seeds` parameters overlap" in report
+    assert "regenerated twice" in report and [r["seeds"] for r in _row(tmp_path)] == ["1"]
+
+    _part(tmp_path, "02_test.b", [86.0], [1], recorded=False)
+    assert "02_test.b's executed notebook records no `seeds` parameter" in compare(PROFILE, base=tmp_path).read_text()
+
+    _part(tmp_path, "02_test.b", [86.0, 84.0], [1])  # a cell over two seeds from a part that lists one
+    _part(tmp_path, "02_test.b", [86.0], [1, 2])
+    report = compare(PROFILE, base=tmp_path).read_text()
+    assert "02_test.b's cell counts '1' seeds, its `seeds` parameter lists 2" in report
+
+
+def test_other_rows_and_cells_pass_unchanged(tmp_path):
+    _part(tmp_path, "02_test.a", [90.0, 88.0], [0, 1])
+    _part(tmp_path, "02_test.b", [86.0], [2])
+    _part(tmp_path, "02_test.c", [70.0, 72.0, 74.0], [0, 1, 2], row="Ours (Dense, Fused)")
+    compare(PROFILE, base=tmp_path)
+    (fused,) = _row(tmp_path, "Ours (Dense, Fused)")
+    assert (float(fused["regenerated"]), float(fused["std"]), fused["seeds"]) == (72.0, 2.0, "3")
+    (ais,) = _row(tmp_path)
+    assert float(ais["regenerated"]) == pytest.approx(88.0) and ais["seeds"] == "3"
