@@ -10,8 +10,10 @@ import pytest
 
 from thesis_lib.experiments.base import Cell
 from thesis_lib.outputs import Outputs
-from thesis_lib.thesis.compare import compare
-from thesis_lib.thesis.shards import pooled_mean_std
+from thesis_lib.thesis import findings as F
+from thesis_lib.thesis.compare import compare, read_regenerated
+from thesis_lib.thesis.shards import pool_seed_shards, pooled_mean_std
+from thesis_lib.thesis.tables import load_tables
 
 PROFILE = "smoke"
 ROW = "Ours (Sparse, Skeleton, AIS)"
@@ -83,3 +85,27 @@ def test_other_rows_and_cells_pass_unchanged(tmp_path):
     assert (float(fused["regenerated"]), float(fused["std"]), fused["seeds"]) == (72.0, 2.0, "3")
     (ais,) = _row(tmp_path)
     assert float(ais["regenerated"]) == pytest.approx(88.0) and ais["seeds"] == "3"
+
+
+def test_pooled_cells_keep_their_parts_epoch_budget_for_the_findings(tmp_path):
+    video = F._VIDEO_63
+    for seed, value in enumerate([50.0, 52.0]):  # pva in two one-seed parts of 24 epochs
+        name = f"05_test.pva-s{seed}"
+        out = Outputs(name, PROFILE, base=tmp_path)
+        out.cells([Cell("6.3", "pva", video, value, "result", "%", "real", seeds=1)])
+        out.table(f"runs_s{seed}", ["table", "row", "epochs"], [["6.3", "pva", 24]], source="real", caption="runs")
+        nb = tmp_path / PROFILE / "notebooks"
+        nb.mkdir(parents=True, exist_ok=True)
+        (nb / f"{name}.ipynb").write_text(json.dumps({"metadata": {"thesis_lib": {"parameters": {"seeds": [seed]}}}}))
+    out = Outputs("05_test.others", PROFILE, base=tmp_path)
+    out.cells([Cell("6.3", r, video, 40.0, "result", "%", "real") for r in ("p", "v")])
+    out.table("runs_others", ["table", "row", "epochs"], [["6.3", r, 6] for r in ("p", "v")], source="real",
+              caption="runs")
+    root = tmp_path / PROFILE
+    cells, warnings = pool_seed_shards(read_regenerated(root), root)
+    assert not warnings
+    pva = next(c for c in cells if c.row == "pva")
+    assert pva.value == 51.0 and pva.notebook_names == ("05_test.pva-s0", "05_test.pva-s1")
+    pva_best = next(f for f in F.FINDINGS if f.id == "6-pva-best")
+    (c,) = F.check_all(load_tables(), cells, F.epoch_budgets(root / "tables"), findings=[pva_best])
+    assert "unequal training: 24 epochs pva; 6 epochs p, v" in c.notes
