@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -98,6 +99,11 @@ def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_pat
     rg.regenerate("smoke", only=["01.b"], base=base, notebook_dir=nbdir, progress=False, force=True)
     out = capsys.readouterr().out
     assert "1 of 1 notebook(s) to run" in out and "01_parted.b (profile smoke)" in out
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
+    # a fresh clone has the committed records only: nothing reruns
+    assert all((root / "records" / f"01_parted.{p}.json").is_file() for p in ("a", "b"))
+    shutil.rmtree(root / ".state")
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
     assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
 
@@ -525,6 +531,18 @@ def test_dry_run_status_says_what_would_run_and_which_inputs_changed(tmp_path, c
     assert st.state == "changed" and st.changed == () and "predates" in st.line()
     job.state.write_text(json.dumps({"fingerprint": None, "seconds": 65}))
     assert rg.job_status(job, "smoke", results, None).state == "interrupted or still running"
+    # the committed record decides where a clone has no local one (a fresh clone), whatever the
+    # data root's path; the local record, where there is one, still comes first
+    rg.write_record(job, rg.inputs(job, "smoke", results, tmp_path / "elsewhere"), 65)
+    assert rg.job_status(job, "smoke", results, None).state == "interrupted or still running"
+    job.state.unlink()
+    st = rg.job_status(job, "smoke", results, tmp_path)
+    assert (st.state, st.committed, st.seconds) == ("current", True, 65)
+    assert st.line() == "01_x: current (committed record)"
+    assert "data root" not in json.loads(job.record.read_text())["inputs"]
+    job.params["epochs"] = 6
+    st = rg.job_status(job, "smoke", results, tmp_path)
+    assert (st.state, st.changed) == ("changed", ("param epochs",))
     # the command line: nothing runs, every chapter notebook is listed
     from thesis_lib.__main__ import main
 

@@ -24,6 +24,14 @@ the runner clears a notebook's record before executing it and writes it only aft
 record keeps a digest per input beside the fingerprint, so ``--dry-run`` (:func:`status`) lists
 what would run and which inputs changed, without running anything.
 
+Records. The local record (``results/<profile>/.state/<job>.json``, not committed) holds the
+fingerprint and marks a run in progress. Beside it each completed run writes a committed record,
+``results/<profile>/records/<job>.json``: the same per-input digests without the ones that name this
+machine (:data:`MACHINE_INPUTS`, the data root's path; the data's identity stays), and the wall time.
+Where a clone has no local record, the committed one decides: a fresh clone of the repository
+finds the committed results current, and reruns only what its checkout, environment pins or data
+change, instead of every part.
+
 Parts. A notebook longer than a session (about an hour on the default CPU) is run in parts: its
 profile file maps part names to parameter overrides (``parts:``, :func:`thesis_lib.params.load_parts`),
 and each part is a job of its own, ``NN_name.<part>``: its executed notebook
@@ -116,6 +124,18 @@ class Job:
     def last(self) -> dict:
         try:
             return json.loads(self.state.read_text())
+        except (OSError, ValueError):
+            return {}
+
+    @property
+    def record(self) -> Path:
+        """The committed record of its last complete run: ``results/<profile>/records/<name>.json``."""
+        return self.state.parent.parent / "records" / f"{self.name}.json"
+
+    @property
+    def committed(self) -> dict:
+        try:
+            return json.loads(self.record.read_text())
         except (OSError, ValueError):
             return {}
 
@@ -239,6 +259,15 @@ def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[s
     return out
 
 
+#: Inputs that name the machine rather than what a result depends on: left out of committed records.
+MACHINE_INPUTS = ("data root",)
+
+
+def portable_inputs(digests: dict[str, str] | None) -> dict[str, str] | None:
+    """``digests`` (from :func:`inputs`) without :data:`MACHINE_INPUTS`: what a committed record keeps."""
+    return None if digests is None else {k: v for k, v in digests.items() if k not in MACHINE_INPUTS}
+
+
 @dataclass(frozen=True)
 class JobStatus:
     """Whether a job would run, and why: ``current``, ``never run``, ``interrupted or still running``
@@ -248,10 +277,11 @@ class JobStatus:
     state: str
     changed: tuple[str, ...] = ()  # the inputs that differ (where the record has them)
     seconds: float | None = None   # the last run's wall time
+    committed: bool = False        # decided by the committed record (no local one)
 
     def line(self) -> str:
         if self.state == "current":
-            return f"{self.name}: current"
+            return f"{self.name}: current" + (" (committed record)" if self.committed else "")
         why = self.state
         if self.state == "changed":
             why += (": " + ", ".join(self.changed) if self.changed else
@@ -260,16 +290,26 @@ class JobStatus:
         return f"{self.name}: would run, {why}{took}"
 
 
+def _changed(now: dict, then: dict) -> tuple[str, ...]:
+    return tuple(k for k in sorted(set(now) | set(then)) if now.get(k) != then.get(k))
+
+
 def job_status(job: Job, profile: str, root: Path, data_root: Path | None) -> JobStatus:
     last = job.last
     if not last:
-        return JobStatus(job.name, "never run")
+        committed = job.committed
+        now = portable_inputs(inputs(job, profile, root, data_root))
+        if not committed.get("inputs") or now is None:
+            return JobStatus(job.name, "never run")
+        changed = _changed(now, committed["inputs"])
+        return JobStatus(job.name, "changed" if changed else "current", changed, committed.get("seconds"),
+                         committed=True)
     if not last.get("fingerprint"):
         return JobStatus(job.name, "interrupted or still running", seconds=last.get("seconds"))
     if last["fingerprint"] == fingerprint(job, profile, root, data_root):
         return JobStatus(job.name, "current", seconds=last.get("seconds"))
     now, then = inputs(job, profile, root, data_root) or {}, last.get("inputs") or {}
-    changed = tuple(k for k in sorted(set(now) | set(then)) if now.get(k) != then.get(k)) if then else ()
+    changed = _changed(now, then) if then else ()
     return JobStatus(job.name, "changed", changed, last.get("seconds"))
 
 
@@ -428,12 +468,9 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     resolved = resolve_data_root(data_root)
     jobs = select([j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)], only)
     # Decide everything first: which notebooks run, whether their data is there, how long it takes.
-    plan = []
-    for job in jobs:
-        previous = job.last.get("fingerprint")
-        plan.append(force or not previous or previous != fingerprint(job, profile, root, resolved))
+    plan = [force or job_status(job, profile, root, resolved).state != "current" for job in jobs]
     check_data([j for j, run in zip(jobs, plan) if run], resolved, data_root)
-    estimate = {j.name: j.last.get("seconds") for j, run in zip(jobs, plan) if run}
+    estimate = {j.name: j.last.get("seconds") or j.committed.get("seconds") for j, run in zip(jobs, plan) if run}
     print(f"regenerate {profile}: {sum(plan)} of {len(jobs)} notebook(s) to run, data root {resolved}"
           + _left(estimate, set()), flush=True)
     t_start, n = time.perf_counter(), len(jobs)
@@ -456,14 +493,24 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
         execute(job.nb, profile, base, params, progress, job.part)
         seconds = round(time.perf_counter() - t0, 1)
         finished.add(name)
+        digests = inputs(job, profile, root, resolved)
         atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, profile, root, resolved),
-                                                  "seconds": seconds,
-                                                  "inputs": inputs(job, profile, root, resolved)}).encode())
+                                                  "seconds": seconds, "inputs": digests}).encode())
+        write_record(job, digests, seconds)
         print(f"[{i}/{n}] {name}: done in {duration(seconds)}; elapsed {duration(time.perf_counter() - t_start)}"
               + _left(estimate, finished), flush=True)
     report = compare(profile, base=base)
     print(f"report: {report}", flush=True)
     return report
+
+
+def write_record(job: Job, digests: dict[str, str] | None, seconds: float | None) -> Path:
+    """Write ``job``'s committed record (:func:`portable_inputs` of ``digests``, the wall time)."""
+    job.record.parent.mkdir(parents=True, exist_ok=True)
+    text = json.dumps({"job": job.name, "seconds": seconds, "inputs": portable_inputs(digests)}, indent=1,
+                      sort_keys=True) + "\n"
+    atomic_write_bytes(job.record, text.encode())
+    return job.record
 
 
 def _left(estimate: dict[str, float | None], finished: set[str]) -> str:
@@ -486,7 +533,9 @@ profiles (params/NN_name.yaml is the base, params/<profile>/NN_name.yaml what a 
            folders are an error, reported all at once before any notebook runs
 
 dry run:   --dry-run lists every notebook (part) as current or would run, with the reason: never
-           run, interrupted, or the inputs that changed (param epochs, thesis_lib/models/detr.py, ...)
+           run, interrupted, or the inputs that changed (param epochs, thesis_lib/models/detr.py, ...);
+           without a local record (results/<profile>/.state/) the committed one (records/) decides,
+           so a fresh clone finds the committed results current
 skipping:  a notebook is skipped when its source, its parameter values (comments in the
            parameter files do not count), environment.txt, the thesis_lib files it imported, the resolved data root and the identity of the data
            it reads (each folder's SHA256SUMS, else file names and sizes) are unchanged since its
@@ -495,7 +544,7 @@ parts:     a notebook whose profile file has `parts:` runs once per part, as NN_
            executed notebook, manifest, cells and skip record); --only NN runs every part,
            --only NN.<part> one of them
 outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html (the same, for
-           any browser), tables/, figures/, regenerated/, manifest/, REPORT.md
+           any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md
 progress:  one line per notebook with its time and the time left (from the previous run), plus
            the notebooks' own progress lines (thesis_lib.progress); figures render inline.
 exit status: 0 done; 1 a notebook failed (its cell named, NN.FAILED.ipynb/.html kept);
