@@ -122,10 +122,8 @@ class Job:
 
     @property
     def last(self) -> dict:
-        try:
-            return json.loads(self.state.read_text())
-        except (OSError, ValueError):
-            return {}
+        """Its local record (``.state``), {} where there is none."""
+        return _read_record(self.state)
 
     @property
     def record(self) -> Path:
@@ -134,10 +132,14 @@ class Job:
 
     @property
     def committed(self) -> dict:
-        try:
-            return json.loads(self.record.read_text())
-        except (OSError, ValueError):
-            return {}
+        return _read_record(self.record)
+
+
+def _read_record(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return {}
 
 
 def part_name(nb: Path, part: str | None) -> str:
