@@ -2,7 +2,7 @@ arch: efficientnet_lite0
 dropout: null
 lr: 0.003
 lr_gamma: 0.1
-lr_step_epochs: 8
+lr_step_epochs: 16
 momentum: 0.9
 num_classes: 27
 optimizer: adamw
