@@ -110,7 +110,9 @@ machine (one thread each, two side by side; each compared with the same machine'
   and 89.8 / 86.1 without AIS at 40 (+5.6 / +2.8), ~1,380-1,740 s per fold. Over four folds AIS at 80
   epochs gives 90.7 / 95.4 / 88.9 / 84.3, mean 89.8 +- 4.6, against AIS at 40 +3.3 +- 2.4 SE (beyond
   one SE, not two) and no AIS at 40 +2.4 +- 1.3 SE: the candidate for the row's gap (4.1 pp on the
-  test split), at twice the part's 50 min, so it needs the part split in two before it can be run.
+  test split), at twice the part's 50 min. The default now trains it so, one seed per part
+  (``sparse-skeleton-ais-s0`` to ``-s2``, pooled by ``compare``): on the test split 91.7 +- 1.4
+  (seeds 93.0 / 90.2 / 91.9) against 89.2 +- 0.9 at 40 epochs (thesis 93.3).
 Trunk (``--set arch=efficientnet_lite2``: ImageNet Lite2, B2's depth and width, in place of the
 chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two side by side:
 - ``--row "Ours (Dense, Skeleton)"``, 64 px, four folds: 89.7 / 90.7 / 93.5 / 93.5, mean 91.9 +- 1.7,

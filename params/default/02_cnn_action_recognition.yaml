@@ -1,4 +1,4 @@
-# default (CPU, 2 cores, one thread per part, about 6 h of core time in eleven parts): the base
+# default (CPU, 2 cores, one thread per part, about 8 h of core time in thirteen parts): the base
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the training parts carry its
@@ -10,13 +10,15 @@
 # vs 79.1 +- 5.8 at 64 px, ahead on every fold; dense inertial 75.2 +- 3.4 vs 66.6 +- 5.3, ahead on
 # three of four; sparse inertial and fused on folds 1/7, ahead on both for all four rows: part
 # comments). The dense skeleton and fused images stay at 64 px.
-# Epochs: the search's 40 everywhere but dense skeleton + AIS, which trains 80 (the schedule scaled
-# with it), measured ahead of AIS at 40 epochs on four held-out subjects (+2.8 +- 1.6 SE: part comment).
+# Epochs: the search's 40 everywhere but the two skeleton + AIS rows, which train 80 (the schedule
+# scaled with it), each measured ahead of AIS at 40 epochs on four held-out subjects (dense +2.8 +- 1.6
+# SE, sparse +3.3 +- 2.4 SE: part comments).
 # Trunk: the search's Lite0 everywhere but the two dense skeleton rows, which train ImageNet Lite2,
 # measured ahead on three of four held-out subjects without AIS (+2.5 +- 2.5 SE) and on both tried
 # with AIS at 80 epochs (+7.5 / +0.9: part comments).
-# Measured wall times (one thread each, two parts side by side): sparse-skeleton 17 min,
-# sparse-skeleton-ais 50 min, dense-skeleton 23 min (Lite2), dense-skeleton-ais 13 min (80 epochs, Lite2; the
+# Measured wall times (one thread each, two parts side by side unless said; results/default/records/
+# has each part's): sparse-skeleton 45 min (3 seeds, alone), sparse-skeleton-ais-s0/-s1/-s2 54 min each
+# (three side by side), dense-skeleton 23 min (Lite2), dense-skeleton-ais 13 min (80 epochs, Lite2; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.
@@ -26,7 +28,7 @@ parts:
   # The skeleton rows in four parts (one of 1 h 57 min before), so that each fits the hour and a
   # schedule change for one row stales only its part.
   # Sparse skeleton: 3 runs at 128 px, though Table 3.11 does not repeat the row: its 1 seed lay
-  # 2.0 pp below the thesis, the target's edge, so 3 seeds tell whether it is inside. The anchor
+  # 2.0 pp below the thesis, the target's edge; 3 seeds gave 86.8 +- 2.0 (89.1 / 86.0 / 85.3). The anchor
   # `train` is the inner mapping, so the other parts do not inherit the seeds.
   sparse-skeleton:
     <<: &train
