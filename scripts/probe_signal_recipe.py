@@ -113,6 +113,12 @@ machine (one thread each, two side by side; each compared with the same machine'
   test split), at twice the part's 50 min. The default now trains it so, one seed per part
   (``sparse-skeleton-ais-s0`` to ``-s2``, pooled by ``compare``): on the test split 91.7 +- 1.4
   (seeds 93.0 / 90.2 / 91.9) against 89.2 +- 0.9 at 40 epochs (thesis 93.3).
+- ``--row "Ours (Sparse, Skeleton)" --image-size 128 --epochs 80`` (at d7d9271, one thread each, two side
+  by side, ~1,340-1,365 s per fold): 91.6 / 88.0 / 82.4 / 86.1, mean 87.0 +- 3.8, against 40 epochs'
+  91.6 / 89.8 / 86.1 / 82.4 (paired 0.0 / -1.8 / -3.7 / +3.7, -0.5 +- 1.6 SE): the schedule does not
+  explain the row without AIS's gap (4.3 pp on the test split, 3 seeds), and the part keeps 40 epochs.
+  Against it, AIS at 80 epochs (above) is +2.8 +- 2.4 SE: at the doubled schedule AIS turns into a
+  gain, as on dense skeleton.
 Trunk (``--set arch=efficientnet_lite2``: ImageNet Lite2, B2's depth and width, in place of the
 chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two side by side:
 - ``--row "Ours (Dense, Skeleton)"``, 64 px, four folds: 89.7 / 90.7 / 93.5 / 93.5, mean 91.9 +- 1.7,
