@@ -82,12 +82,24 @@ parts:
   # and with ImageNet Lite2, as dense skeleton (above): on held-out subjects 1 / 7 at 80 epochs
   # (--set arch=efficientnet_lite2 --epochs 80) 96.3 / 97.2 against Lite0's 88.8 / 96.3
   # (paired +7.5 / +0.9: ahead on both), ~600 s per fold.
-  dense-skeleton-ais:              # 1 run at 64 px and 80 epochs with Lite2
-    <<: *train
-    image_size: {sparse: 64, dense: 64}
-    epochs: 80
-    arch: efficientnet_lite2
-    rows: ["Ours (Dense, Skeleton, AIS)"]
+  # 3 runs at 64 px and 80 epochs with Lite2, though Table 3.11 does not repeat the row (its 1 seed,
+  # 95.6, lay 3.8 pp above the thesis): one seed per part (~13 min alone), pooled by `compare`, so the
+  # three run side by side.
+  dense-skeleton-ais-s0:           # seed 0 of 3
+    <<: &dense_skeleton_ais
+      <<: *train
+      image_size: {sparse: 64, dense: 64}
+      epochs: 80
+      arch: efficientnet_lite2
+      rows: ["Ours (Dense, Skeleton, AIS)"]
+      non_headline_seeds: null     # the row's seeds are this part's `seeds`
+    seeds: [0]
+  dense-skeleton-ais-s1:           # seed 1 of 3
+    <<: *dense_skeleton_ais
+    seeds: [1]
+  dense-skeleton-ais-s2:           # seed 2 of 3
+    <<: *dense_skeleton_ais
+    seeds: [2]
   # The inertial rows in three parts: the sparse ones train at 128 px, measured ahead of 64 px on
   # both held-out subjects (scripts/probe_signal_recipe.py --image-size 128 --subjects 1 7:
   # Sparse Inertial +7.5 / +10.2, Sparse Inertial + AIS 0.0 / +5.6 pp); the dense ones at 128 px
