@@ -1,4 +1,4 @@
-# default (CPU, 2 cores, one thread per part, about 8 h of core time in thirteen parts): the base
+# default (CPU, 2 cores, one thread per part, about 9 h of core time in fifteen parts): the base
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the training parts carry its
@@ -18,7 +18,8 @@
 # with AIS at 80 epochs (+7.5 / +0.9: part comments).
 # Measured wall times (one thread each, two parts side by side unless said; results/default/records/
 # has each part's): sparse-skeleton 45 min (3 seeds, alone), sparse-skeleton-ais-s0/-s1/-s2 54 min each
-# (three side by side), dense-skeleton 23 min (Lite2), dense-skeleton-ais 13 min (80 epochs, Lite2; the
+# (three side by side), dense-skeleton 23 min (Lite2), dense-skeleton-ais-s0/-s1/-s2 21 min each (80 epochs, Lite2,
+# three side by side; the earlier one-seed part took 13 min; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
 # dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
 # `regenerate --only 02.dense-fused` reruns one part.
@@ -84,7 +85,7 @@ parts:
   # (paired +7.5 / +0.9: ahead on both), ~600 s per fold.
   # 3 runs at 64 px and 80 epochs with Lite2, though Table 3.11 does not repeat the row (its 1 seed,
   # 95.6, lay 3.8 pp above the thesis): one seed per part (~13 min alone), pooled by `compare`, so the
-  # three run side by side.
+  # three run side by side; 3 seeds gave 94.6 +- 1.2 (95.6 / 94.9 / 93.3).
   dense-skeleton-ais-s0:           # seed 0 of 3
     <<: &dense_skeleton_ais
       <<: *train
