@@ -300,8 +300,9 @@ def job_status(job: Job, profile: str, root: Path, data_root: Path | None) -> Jo
     last = job.last
     if not last:
         committed = job.committed
-        now = portable_inputs(inputs(job, profile, root, data_root))
-        if not committed.get("inputs") or now is None:
+        # the inputs are hashed only where there is a committed record to compare them with
+        now = portable_inputs(inputs(job, profile, root, data_root)) if committed.get("inputs") else None
+        if now is None:
             return JobStatus(job.name, "never run")
         changed = _changed(now, committed["inputs"])
         return JobStatus(job.name, "changed" if changed else "current", changed, committed.get("seconds"),

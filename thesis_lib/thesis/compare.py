@@ -102,6 +102,11 @@ class RegeneratedCell:
         """The notebook (part) names that wrote the cell: more than one for pooled seed shards."""
         return tuple(self.notebook.split(", "))
 
+    @property
+    def revision_names(self) -> tuple[str, ...]:
+        """The git revisions of those notebooks: more than one where pooled shards ran at several."""
+        return tuple(self.revision.split(", "))
+
 
 def _float(text: str, path: Path, where: str, what: str, optional: bool = False) -> float | None:
     text = text.strip()
@@ -237,7 +242,7 @@ class TableComparison:
 
     @property
     def revisions(self) -> list[str]:
-        return sorted({v for r in self.regenerated for v in r.revision.split(", ")})
+        return sorted({v for r in self.regenerated for v in r.revision_names})
 
     @property
     def file_stem(self) -> str:

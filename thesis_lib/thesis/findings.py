@@ -160,7 +160,7 @@ def epoch_budgets(tables_dir: Path) -> dict[tuple[str, str | None, str], int]:
 def check(finding: Finding, thesis: Mapping[str, ThesisTable], regenerated: Mapping[tuple[str, str, str], object],
           budgets: Mapping[tuple[str, str | None, str], int] | None = None) -> Check:
     """``regenerated``: ``(table, row, column) -> cell`` with ``value``, ``std``, ``source``,
-    ``notebook`` (a :class:`thesis_lib.thesis.compare.RegeneratedCell`)."""
+    ``notebook_names`` (a :class:`thesis_lib.thesis.compare.RegeneratedCell`)."""
     refs = finding.higher + finding.lower
 
     def thesis_value(ref):
@@ -185,9 +185,8 @@ def check(finding: Finding, thesis: Mapping[str, ThesisTable], regenerated: Mapp
             if c is None:
                 continue
             # pooled seed shards: the parts share the row's budget, the first part found gives it
-            e = next((budgets.get((nb, r.table, r.row), budgets.get((nb, None, r.row)))
-                      for nb in getattr(c, "notebook_names", (c.notebook,))
-                      if (nb, r.table, r.row) in budgets or (nb, None, r.row) in budgets), None)
+            e = next((budgets[k] for nb in c.notebook_names for k in ((nb, r.table, r.row), (nb, None, r.row))
+                      if k in budgets), None)
             if e is not None:
                 epochs[r.row] = e
         if len(set(epochs.values())) > 1:
