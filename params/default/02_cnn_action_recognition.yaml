@@ -109,6 +109,18 @@ parts:
     <<: *train
     image_size: {sparse: 128, dense: 64}
     rows: ["Ours (Sparse, Inertial)"]
+  # Seeds 1 and 2 of the rows Table 3.11 does not repeat, each a part of its own, so that the
+  # parts above (seed 0, `non_headline_seeds`) stay as they ran; `compare` pools the three cells.
+  sparse-inertial-s1:              # seed 1 of 3
+    <<: &sparse_inertial
+      <<: *train
+      image_size: {sparse: 128, dense: 64}
+      rows: ["Ours (Sparse, Inertial)"]
+      non_headline_seeds: null     # the row's seeds are this part's `seeds`
+    seeds: [1]
+  sparse-inertial-s2:              # seed 2 of 3
+    <<: *sparse_inertial
+    seeds: [2]
   sparse-inertial-ais:             # 3 runs at 128 px
     <<: *train
     image_size: {sparse: 128, dense: 64}
@@ -117,6 +129,16 @@ parts:
     <<: *train
     image_size: {sparse: 64, dense: 128}
     rows: ["Ours (Dense, Inertial)", "Ours (Dense, Inertial, AIS)"]
+  dense-inertial-ais-s1:           # seed 1 of 3 of the AIS row (seed 0 in `dense-inertial`)
+    <<: &dense_inertial_ais
+      <<: *train
+      image_size: {sparse: 64, dense: 128}
+      rows: ["Ours (Dense, Inertial, AIS)"]
+      non_headline_seeds: null
+    seeds: [1]
+  dense-inertial-ais-s2:           # seed 2 of 3
+    <<: *dense_inertial_ais
+    seeds: [2]
   # The fused rows in three parts: their sparse images train at 128 px, measured ahead of 64 px on
   # both held-out subjects (scripts/probe_signal_recipe.py --image-size 128 --subjects 1 7: Sparse
   # Fused +1.8 / +7.4, Sparse Fused + AIS +8.4 / +6.4 pp).
@@ -124,6 +146,16 @@ parts:
     <<: *train
     image_size: {sparse: 128, dense: 64}
     rows: ["Ours (Sparse, Fused)"]
+  sparse-fused-s1:                 # seed 1 of 3 (seed 0 in `sparse-fused`)
+    <<: &sparse_fused
+      <<: *train
+      image_size: {sparse: 128, dense: 64}
+      rows: ["Ours (Sparse, Fused)"]
+      non_headline_seeds: null
+    seeds: [1]
+  sparse-fused-s2:                 # seed 2 of 3
+    <<: *sparse_fused
+    seeds: [2]
   sparse-fused-ais:                # 3 runs at 128 px
     <<: *train
     image_size: {sparse: 128, dense: 64}
@@ -132,3 +164,13 @@ parts:
     <<: *train
     image_size: {sparse: 64, dense: 64}
     rows: ["Ours (Dense, Fused)", "Ours (Dense, Fused, AIS)"]
+  dense-fused-ais-s1:              # seed 1 of 3 of the AIS row (seed 0 in `dense-fused`)
+    <<: &dense_fused_ais
+      <<: *train
+      image_size: {sparse: 64, dense: 64}
+      rows: ["Ours (Dense, Fused, AIS)"]
+      non_headline_seeds: null
+    seeds: [1]
+  dense-fused-ais-s2:              # seed 2 of 3
+    <<: *dense_fused_ais
+    seeds: [2]

@@ -218,12 +218,32 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     # the training parts cover Table 3.4's 12 rows; the search part trains none of them
     rows = {r for name in training for r in parts[name]["rows"]}
     assert parts["search"]["rows"] == [] and sorted(rows) == sorted(s.row for s in si.TABLE_ROWS["3.4"])
-    # a row in several parts is split by seed (each part that row alone, the seeds disjoint and
-    # together the base's), so that compare pools them (thesis_lib/thesis/shards.py) into one cell
+    # a row in several parts is split by seed (the seeds each part runs it on, as notebook 02 picks
+    # them, disjoint and together the base's), so that compare pools the cells into one
+    # (thesis_lib/thesis/shards.py)
+    from thesis_lib.thesis.shards import cell_seeds
+
     base_seeds = PR.load_params("02_cnn_action_recognition", "default")["seeds"]
+    headline = si.headline_rows("3.4")
+
+    def row_seeds(p, row):
+        reduced = p["non_headline_seeds"] is not None and row not in headline
+        return p["non_headline_seeds"] if reduced else p["seeds"]
+
+    split = 0
     for row in rows:
         owners = [name for name in training if row in parts[name]["rows"]]
         if len(owners) > 1:
-            assert all(parts[name]["rows"] == [row] for name in owners), owners
-            seeds = [s for name in owners for s in parts[name]["seeds"]]
+            split += 1
+            seeds = [s for name in owners for s in row_seeds(parts[name], row)]
             assert sorted(seeds) == sorted(base_seeds), (row, owners, seeds)
+            for name in owners:  # compare's rule gives the seeds the notebook runs the row on
+                recorded = {k: None if parts[name][k] is None else tuple(parts[name][k])
+                            for k in ("seeds", "non_headline_seeds")}
+                assert cell_seeds("3.4", row, recorded) == tuple(row_seeds(parts[name], row)), (name, row)
+    # every row of Table 3.4 over the base's seeds: the six headline rows in their parts, the other
+    # six (1 seed in their own part, `non_headline_seeds`) with parts that add the other seeds
+    for row in rows:
+        owners = [name for name in training if row in parts[name]["rows"]]
+        assert sorted(s for name in owners for s in row_seeds(parts[name], row)) == sorted(base_seeds), row
+    assert split >= 6, split

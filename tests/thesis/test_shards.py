@@ -19,16 +19,17 @@ PROFILE = "smoke"
 ROW = "Ours (Sparse, Skeleton, AIS)"
 
 
-def _part(base, name, values, seeds, recorded=True, row=ROW):
+def _part(base, name, values, seeds, recorded=True, row=ROW, non_headline_seeds=None):
     """A part's regenerated cell over ``values`` (one per seed, as a notebook writes it: mean,
-    sample std, count) and its executed notebook recording ``seeds``."""
+    sample std, count) and its executed notebook recording ``seeds`` (and ``non_headline_seeds``)."""
     out = Outputs(name, PROFILE, base=base)
     std = float(np.std(values, ddof=1)) if len(values) > 1 else 0.0
     out.cells([Cell("3.4", row, "Accuracy", float(np.mean(values)), "result", "%", "real", std=std,
                     seeds=len(values))])
     nb = base / PROFILE / "notebooks"
     nb.mkdir(parents=True, exist_ok=True)
-    meta = {"thesis_lib": {"parameters": {"seeds": list(seeds)}}} if recorded else {}
+    parameters = {"seeds": list(seeds), "non_headline_seeds": non_headline_seeds}
+    meta = {"thesis_lib": {"parameters": parameters}} if recorded else {}
     (nb / f"{name}.ipynb").write_text(json.dumps({"metadata": meta, "cells": []}))
 
 
@@ -73,7 +74,36 @@ def test_overlapping_seeds_unrecorded_seeds_or_a_wrong_count_are_not_pooled(tmp_
     _part(tmp_path, "02_test.b", [86.0, 84.0], [1])  # a cell over two seeds from a part that lists one
     _part(tmp_path, "02_test.b", [86.0], [1, 2])
     report = compare(PROFILE, base=tmp_path).read_text()
-    assert "02_test.b's cell counts '1' seeds, its `seeds` parameter lists 2" in report
+    assert "02_test.b's cell counts '1' seeds, its parameters give the row 2" in report
+
+
+def test_a_row_run_on_the_reduced_seed_list_pools_with_parts_that_add_seeds(tmp_path):
+    # notebook 02's part `sparse-inertial` ran its row, which Table 3.11 does not repeat, on
+    # `non_headline_seeds` [0] beside `seeds` [0, 1, 2]; parts -s1 and -s2 add seeds 1 and 2
+    row = "Ours (Sparse, Inertial)"
+    _part(tmp_path, "02_test.x", [74.0], [0, 1, 2], row=row, non_headline_seeds=[0])
+    _part(tmp_path, "02_test.x-s1", [78.0], [1], row=row)
+    _part(tmp_path, "02_test.x-s2", [76.0], [2], row=row)
+    report = compare(PROFILE, base=tmp_path).read_text()
+    (cell,) = _row(tmp_path, row)
+    assert float(cell["regenerated"]) == pytest.approx(76.0) and cell["seeds"] == "3"
+    assert float(cell["std"]) == pytest.approx(2.0) and "not pooled" not in report
+    assert "02_test.x (seeds 0)" in report
+
+    # the reduced list is that row's: it still may not overlap another part's seeds
+    _part(tmp_path, "02_test.x-s1", [78.0], [1], row=row, non_headline_seeds=[0])
+    assert "their `seeds` parameters overlap ([0, 0, 2])" in compare(PROFILE, base=tmp_path).read_text()
+
+
+def test_a_headline_row_takes_seeds_though_the_part_records_a_reduced_list(tmp_path):
+    # the parts sparse-skeleton-ais-s0 .. -s2 inherit `non_headline_seeds` [0], which their
+    # headline row does not run on
+    for seed, value in enumerate([93.0, 90.2, 91.9]):
+        _part(tmp_path, f"02_test.s{seed}", [value], [seed], non_headline_seeds=[0])
+    report = compare(PROFILE, base=tmp_path).read_text()
+    (cell,) = _row(tmp_path)
+    assert cell["seeds"] == "3" and "not pooled" not in report
+    assert float(cell["regenerated"]) == pytest.approx(np.mean([93.0, 90.2, 91.9]))
 
 
 def test_other_rows_and_cells_pass_unchanged(tmp_path):
