@@ -88,7 +88,8 @@ def test_a_row_run_on_the_reduced_seed_list_pools_with_parts_that_add_seeds(tmp_
     (cell,) = _row(tmp_path, row)
     assert float(cell["regenerated"]) == pytest.approx(76.0) and cell["seeds"] == "3"
     assert float(cell["std"]) == pytest.approx(2.0) and "not pooled" not in report
-    assert "02_test.x (seeds 0)" in report
+    # named in seed order, though the part with seed 0 sorts after the others by name
+    assert "02_test.x (seeds 0), 02_test.x-s1 (seeds 1), 02_test.x-s2 (seeds 2)" in report
 
     # the reduced list is that row's: it still may not overlap another part's seeds
     _part(tmp_path, "02_test.x-s1", [78.0], [1], row=row, non_headline_seeds=[0])

@@ -137,6 +137,7 @@ def pool_seed_shards(cells: list[RegeneratedCell], root: Path) -> tuple[list[Reg
                             f"({', '.join(g.origin for g in group)}) not pooled as seed shards: {seeds}")
             out.extend(group)
             continue
+        group = sorted(group, key=lambda g: seeds[g.notebook])  # the parts named in seed order
         mean, std = pooled_mean_std([(int(g.seeds), g.value, g.std) for g in group])
         shards = ", ".join(f"{g.notebook} (seeds {', '.join(map(str, seeds[g.notebook]))})" for g in group)
         notes = list(dict.fromkeys(g.note for g in group if g.note))
