@@ -9,7 +9,9 @@
 #   default's training parts carry the choice (the fixed recipe below is what a run without `recipes` uses);
 # - the fused rows scale each modality to [0, 1] before fusion (`fused_scaling`), chosen by the
 #   ablation on the same held-out training subjects (the thesis scales the fused image as a whole);
-# - 3 seeds on the six rows Table 3.11 repeats, 1 seed on the other six (`non_headline_seeds`);
+# - 3 seeds on the six rows Table 3.11 repeats, 1 seed on the other six (`non_headline_seeds`) in
+#   one run of the notebook; the default's parts add seeds 1 and 2 to those six in parts of their
+#   own, which `compare` pools, so every row of its Table 3.4 has 3;
 # - final-epoch selection, batch-norm statistics recomputed on the training split before testing;
 # - no synthetic stand-in tables (`tables: []`): they stay at chance at a CPU scale.
 # params/<profile>/02_cnn_action_recognition.yaml holds only what a profile changes.

@@ -1,4 +1,4 @@
-# default (CPU, 2 cores, one thread per part, about 9 h of core time in fifteen parts): the base
+# default (CPU, 2 cores, one thread per part, about 12 h of core time in twenty-three parts): the base
 # (params/02_cnn_action_recognition.yaml) is this profile; its header lists the deviations from the
 # thesis protocol. Part `search` chooses the recipe and the fused scaling on training subjects held
 # out of the training split and runs BasicMotions with that recipe; the training parts carry its
@@ -21,7 +21,10 @@
 # (three side by side), dense-skeleton 23 min (Lite2), dense-skeleton-ais-s0/-s1/-s2 21 min each (80 epochs, Lite2,
 # three side by side; the earlier one-seed part took 13 min; the
 # skeleton rows took 1 h 57 min as one part), sparse-inertial 20 min, sparse-inertial-ais 51 min,
-# dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min.
+# dense-inertial 1 h 10 min, sparse-fused 13 min, sparse-fused-ais 44 min, dense-fused 18 min; the
+# seed-1/2 parts of the four one-seed rows, two side by side beside two probe jobs: sparse-inertial-s1/-s2
+# 24 min each, dense-inertial-ais-s1/-s2 26-29 min, sparse-fused-s1/-s2 29-30 min, dense-fused-ais-s1/-s2
+# 9-11 min.
 # `regenerate --only 02.dense-fused` reruns one part.
 profile: default
 parts:
@@ -110,7 +113,10 @@ parts:
     image_size: {sparse: 128, dense: 64}
     rows: ["Ours (Sparse, Inertial)"]
   # Seeds 1 and 2 of the rows Table 3.11 does not repeat, each a part of its own, so that the
-  # parts above (seed 0, `non_headline_seeds`) stay as they ran; `compare` pools the three cells.
+  # parts that ran seed 0 (`non_headline_seeds`) stay as they ran; `compare` pools the three cells
+  # (thesis_lib/thesis/shards.py). Seeds 0 / 1 / 2: sparse inertial 74.4 / 77.0 / 77.7, dense
+  # inertial + AIS 83.0 / 87.0 / 80.2, sparse fused 87.4 / 84.4 / 90.5, dense fused + AIS
+  # 93.5 / 88.1 / 88.8 (test split, final epoch).
   sparse-inertial-s1:              # seed 1 of 3
     <<: &sparse_inertial
       <<: *train
