@@ -1,0 +1,11 @@
+arch: efficientnet_lite0
+dropout: null
+lr: 0.003
+lr_gamma: 0.1
+lr_step_epochs: 8
+momentum: 0.9
+num_classes: 27
+optimizer: adamw
+schedule: onecycle
+weight_decay: 0.05
+weights_path: imagenet
