@@ -134,6 +134,13 @@ chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two s
 - ``--row "Ours (Sparse, Skeleton, AIS)" --image-size 128 --subjects 1 7`` (at 95f2f09, 40 epochs, beside
   notebook 04's parts): 87.9 / 88.9 against Lite0's 88.8 / 87.0 (paired -0.9 / +1.9), ~870-1,140 s per
   fold: no clear gain from the trunk, so Lite0 stays for the sparse skeleton + AIS row.
+- ``--row "Ours (Sparse, Skeleton)" --image-size 128 --subjects 1 7`` (at ca09805, one thread, beside two
+  notebook 02 parts): 80.4 / 83.3 against Lite0's 91.6 / 82.4 at 128 px (paired -11.2 / +0.9),
+  ~1,540-1,860 s per fold: not the trunk either; the row without AIS keeps Lite0. At the thesis's
+  224 px (``--image-size 224 --subjects 1`` and ``7``, Lite0, at ca09805, two side by side beside two
+  notebook 02 parts): 85.0 / 87.0 against 128 px's 91.6 / 82.4 (paired -6.6 / +4.6), ~3,840-3,910 s
+  per fold: no clear gain past 128 px, so the resolution short of the thesis's does not explain the
+  row's gap either (4.3 pp on the test split, 3 seeds).
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
