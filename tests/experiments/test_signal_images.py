@@ -230,20 +230,17 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         reduced = p["non_headline_seeds"] is not None and row not in headline
         return p["non_headline_seeds"] if reduced else p["seeds"]
 
+    # every row of Table 3.4 over the base's seeds: the six headline rows in their parts, the other
+    # six (1 seed in their own part, `non_headline_seeds`) with parts that add the other seeds
     split = 0
     for row in rows:
         owners = [name for name in training if row in parts[name]["rows"]]
+        seeds = [s for name in owners for s in row_seeds(parts[name], row)]
+        assert sorted(seeds) == sorted(base_seeds), (row, owners, seeds)
         if len(owners) > 1:
             split += 1
-            seeds = [s for name in owners for s in row_seeds(parts[name], row)]
-            assert sorted(seeds) == sorted(base_seeds), (row, owners, seeds)
             for name in owners:  # compare's rule gives the seeds the notebook runs the row on
                 recorded = {k: None if parts[name][k] is None else tuple(parts[name][k])
                             for k in ("seeds", "non_headline_seeds")}
                 assert cell_seeds("3.4", row, recorded) == tuple(row_seeds(parts[name], row)), (name, row)
-    # every row of Table 3.4 over the base's seeds: the six headline rows in their parts, the other
-    # six (1 seed in their own part, `non_headline_seeds`) with parts that add the other seeds
-    for row in rows:
-        owners = [name for name in training if row in parts[name]["rows"]]
-        assert sorted(s for name in owners for s in row_seeds(parts[name], row)) == sorted(base_seeds), row
     assert split >= 6, split

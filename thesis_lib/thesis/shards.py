@@ -26,7 +26,7 @@ import json
 import math
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # compare imports this module; the type alone flows back
     from .compare import RegeneratedCell
@@ -64,12 +64,11 @@ def _reduced_rows() -> frozenset[tuple[str, str]]:
     return frozenset(("3.4", s.row) for s in si.TABLE_ROWS["3.4"] if s.row not in si.headline_rows("3.4"))
 
 
-def cell_seeds(table: str, row: str, parameters: dict[str, tuple[int, ...] | None],
-               reduced_rows: Callable[[], frozenset[tuple[str, str]]] = _reduced_rows) -> tuple[int, ...]:
+def cell_seeds(table: str, row: str, parameters: dict[str, tuple[int, ...] | None]) -> tuple[int, ...]:
     """The seeds a part with these recorded ``parameters`` ran ``row`` of ``table`` on, by the
     notebook's rule (module docstring)."""
     reduced = parameters.get(REDUCED_SEEDS)
-    if reduced is not None and (table, row) in reduced_rows():
+    if reduced is not None and (table, row) in _reduced_rows():
         return reduced
     return parameters["seeds"]
 
@@ -122,7 +121,7 @@ def pool_seed_shards(cells: list[RegeneratedCell], root: Path) -> tuple[list[Reg
     for c in cells:
         groups.setdefault((c.table, c.row, c.column), []).append(c)
     parameters = {c.notebook: recorded_seed_parameters(root, c.notebook)
-             for group in groups.values() if len(group) > 1 for c in group}
+                  for group in groups.values() if len(group) > 1 for c in group}
     out, warnings = [], []
     for c in cells:
         group = groups[(c.table, c.row, c.column)]
