@@ -51,6 +51,23 @@ at the inertial images' size: inertial images, 15 train / 8 held out, ResNet-18 
 58.8 +- 12.0 (69.6 / 45.9 / 60.9, 1294 s; paired -8.1 / -7.4 / +13.3). Unlike Chapter 3's inertial
 rows, the one-shot inertial images gain nothing from 128 px, at 5x the time: resolution does not
 explain the inertial column's gap to the thesis (4-29 pp in Table 5.3).
+
+Measured at 9bda6f1 on the machine that wrote notebook 04's cells (one thread, beside two probe
+jobs), the epochs of the chosen recipe by number of training classes, six held-out draws (0-5),
+paired difference to 10 epochs +- its standard error:
+- skeleton, 3 train / 20 held out (``--val-classes 20``, chance 5 %): 1 / 2 / 3 / 5 / 10 epochs
+  40.0 / 39.5 / 40.0 / 37.2 / 37.7 (1 epoch +2.3 +- 1.4);
+- skeleton, 7 train / 16 held out: 48.6 / 45.2 / 47.0 / 44.7 / 41.4 (1 epoch +7.3 +- 2.6, 3 epochs
+  +5.7 +- 2.6);
+- skeleton, 11 train / 12 held out: 1 / 3 / 10 epochs 53.9 / 54.4 / 58.1 (1 epoch -4.2 +- 2.6);
+- inertial at 64 px, 15 train / 8 held out: 1 / 2 / 3 / 10 epochs 47.3 / 49.1 / 57.2 / 63.1 (1 epoch
+  -15.8 +- 4.4).
+With 7 or fewer training classes the random-init trunk is best after one epoch and loses with more;
+from 11 classes on, and for the inertial images, the 10 epochs stay best. A recipe per auxiliary-set
+size would thus raise Table 5.3's 7/20 and 3/24 rows by a few points on this evidence (the
+evaluation-class curves of ``scripts/probe_one_shot_selection.py`` peak in epochs 1-2 there too),
+far from closing their 10-29 pp gaps. Notebook 04's search does not choose it yet: it would need
+the search to run at several training-set sizes and a rerun of all four parts (~2 h 10 min).
 """
 import argparse
 import dataclasses

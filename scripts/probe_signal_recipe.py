@@ -141,6 +141,16 @@ chosen recipe's Lite0), at 3f3e81f on the second machine, one thread each, two s
   notebook 02 parts): 85.0 / 87.0 against 128 px's 91.6 / 82.4 (paired -6.6 / +4.6), ~3,840-3,910 s
   per fold: no clear gain past 128 px, so the resolution short of the thesis's does not explain the
   row's gap either (4.3 pp on the test split, 3 seeds).
+Representation (``--render FIELD=VALUE``: a renderer parameter of the row's images), ``--row "Ours
+(Sparse, Skeleton)"`` at 64 px, four folds, at 9bda6f1 (one thread, beside notebook-04 probes; the
+unchanged images repeated the 64 px folds above to the digit, 86.9 / 82.4 / 73.1 / 74.1):
+- ``reduce=false`` (no signal reduction, §3.3.1; all 60 joint axes drawn, where the reduction keeps
+  ~18 % of them and flattens the rest): 77.6 / 74.1 / 64.8 / 78.7, mean 73.8 +- 5.5 (paired -9.3 /
+  -8.3 / -8.3 / +4.6, -5.3 +- 3.5 SE): the thesis's reduction helps and is not the gap. (The public
+  code's UTD-MHAD skeleton config points at images named ``..._no_attention_filter_0.2``.)
+- ``center=true`` (each signal's mean subtracted first, the public code's best variant; drawn pixels
+  14 -> 24 % of a sample image): 86.9 / 81.5 / 80.6 / 78.7, mean 81.9 +- 3.1 (paired 0.0 / -0.9 /
+  +7.5 / +4.6, +2.8 +- 2.0 SE).
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
@@ -151,6 +161,7 @@ on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, de
 """
 import argparse
 import dataclasses
+import inspect
 import json
 import tempfile
 import time
@@ -163,7 +174,9 @@ from thesis_lib.data import registry
 from thesis_lib.experiments import signal_images as si
 from thesis_lib.experiments.fusion_gcn import subject_folds
 from thesis_lib.params import load_parts
+from thesis_lib import representations
 from thesis_lib.representations.augment import AIS
+from thesis_lib.representations.cache import RepresentationCache
 from thesis_lib.representations.cli import parse_params
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -180,6 +193,9 @@ ap.add_argument("--epochs", type=int, default=None,
 ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one TrainConfig field of every named recipe (YAML value, e.g. lr=0.003, "
                      "recalibrate_bn=false, gradient_clip_val=null); repeatable: a recipe-field ablation")
+ap.add_argument("--render", action="append", default=[], metavar="FIELD=VALUE",
+                help="override one parameter of the row's renderer (e.g. center=true, reduce=false, thickness=2, "
+                     "normalise=signal for sparse images); repeatable: a representation ablation")
 ap.add_argument("--ais", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one AIS parameter of an AIS row (e.g. p=0.25, max_rotation=0, perspective=0); "
                      "repeatable: an augmentation ablation")
@@ -210,6 +226,11 @@ overrides = field_values(args.set, "--set", {f.name for f in dataclasses.fields(
                          "a TrainConfig field")
 ais_overrides = field_values(args.ais, "--ais", {f.name for f in dataclasses.fields(AIS)} - {"fill"},
                              "an AIS parameter other than fill")
+spec = next(r for r in si.select_rows("3.4", [args.row]))
+# Table 3.4's representations are modules of that name with a render(sample, **params)
+renderer = inspect.signature(getattr(representations, spec.representation).render).parameters
+render_overrides = field_values(args.render, "--render", set(renderer) - {"sample"},
+                                f"a parameter of the {spec.representation} renderer")
 common = dict(optimizer=p["optimizer"], lr=p["lr"], lr_step_epochs=p["lr_step_epochs"], batch_size=p["batch_size"],
               accelerator="cpu", devices=1, num_workers=0, weights_path=p["weights_path"], seed=p["seed"],
               recalibrate_bn=p["recalibrate_bn"], schedule=p["schedule"], weight_decay=p["weight_decay"],
@@ -217,7 +238,6 @@ common = dict(optimizer=p["optimizer"], lr=p["lr"], lr_step_epochs=p["lr_step_ep
 cfg = si.train_config(epochs=p["epochs"], selection="last", **common)
 utd = si.prepare(registry.open_dataset("utd_mhad", None, require_real=True), "cross_subject",
                  per_class=p["utd_per_class"])
-spec = next(r for r in si.select_rows("3.4", [args.row]))
 if ais_overrides and not spec.ais:
     raise SystemExit(f"--ais needs an AIS row; {args.row!r} trains without AIS")
 # as notebook 02: AIS rows augment, others not
@@ -235,13 +255,18 @@ with tempfile.TemporaryDirectory() as logs:
             recipe = dataclasses.replace(recipe, image_size=args.image_size)
         if args.epochs is not None:
             recipe = dataclasses.replace(recipe, epochs=args.epochs)
-        images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
-                                 cache_root=results_dir("default") / "cache" / "representations",
-                                 prereduced=prereduced)
+        cache = results_dir("default") / "cache" / "representations"
+        if render_overrides:  # the row's renderer parameters with the ablated ones (a cache entry of their own)
+            params = {**si.image_params(spec.representation, recipe.image_size, prereduced), **render_overrides}
+            images = RepresentationCache(cache).build(samples, spec.representation, params, si._cache_id(utd, spec),
+                                                      progress=False)
+        else:
+            images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
+                                     cache_root=cache, prereduced=prereduced)
         run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
         # every line names its run
         tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size, "epochs": recipe.epochs, "ais": spec.ais,
-               "ais_set": ais_overrides}
+               "ais_set": ais_overrides, "render_set": render_overrides}
         scores = []
         for fit, val in folds:
             s = int(np.unique(utd.groups[val])[0])
