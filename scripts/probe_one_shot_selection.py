@@ -32,6 +32,10 @@ training is the cell's own. Final epoch -> best over the 10 epochs (its epoch), 
 - Table 5.5 (inter-modal): sparse skeleton -> inertial 12.8 -> 13.8 (6), 35.5; sparse inertial ->
   skeleton 26.4 -> 27.8 (6), 40.5; dense skeleton -> inertial 23.4 -> 28.4 (1), 23.1; dense inertial
   -> skeleton 33.5 -> 61.4 (1), 40.5.
+Seeds 1 and 2 of the skeleton column (``--columns Skl. --seeds 1 2``), means over the 3 seeds, final
+epoch (the committed cells to the digit) -> best: 23/4 92.4 -> 95.9, 19/8 76.6 -> 82.2, 15/12 71.4 ->
+75.8, 11/16 57.9 -> 61.9, 7/20 47.5 -> 53.2, 3/24 29.7 -> 44.6 (+6.3 on average; the best epoch is
+the first in all three seeds at 3/24 and the first or second at 7/20).
 Choosing the epoch on the evaluation classes adds 6.0 pp on average over Table 5.3's 18 cells
 (0 to 17), most where few auxiliary classes or the IMU's other placement leave a curve that peaks in
 the first epochs and then falls (3/24, inertial 23/4 and 19/8, fused 7/20: +11 to +17). It brings
