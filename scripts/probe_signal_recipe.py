@@ -150,7 +150,11 @@ unchanged images repeated the 64 px folds above to the digit, 86.9 / 82.4 / 73.1
   code's UTD-MHAD skeleton config points at images named ``..._no_attention_filter_0.2``.)
 - ``center=true`` (each signal's mean subtracted first, the public code's best variant; drawn pixels
   14 -> 24 % of a sample image): 86.9 / 81.5 / 80.6 / 78.7, mean 81.9 +- 3.1 (paired 0.0 / -0.9 /
-  +7.5 / +4.6, +2.8 +- 2.0 SE).
+  +7.5 / +4.6, +2.8 +- 2.0 SE); at the row's 128 px (``--image-size 128``, two jobs side by side,
+  ~820-1,160 s per fold) 91.6 / 88.0 / 82.4 / 80.6, mean 85.7 +- 4.4, against 91.6 / 89.8 / 86.1 / 82.4
+  (paired 0.0 / -1.8 / -3.7 / -1.8, -1.8 +- 0.8 SE): the gain at 64 px does not carry to 128 px.
+So neither the signal reduction nor centering explains the sparse skeleton row's gap (4.3 pp on the
+test split, 3 seeds), after the schedule, the trunk and the resolution; its cause is still open.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
