@@ -155,6 +155,14 @@ unchanged images repeated the 64 px folds above to the digit, 86.9 / 82.4 / 73.1
   (paired 0.0 / -1.8 / -3.7 / -1.8, -1.8 +- 0.8 SE): the gain at 64 px does not carry to 128 px.
 So neither the signal reduction nor centering explains the sparse skeleton row's gap (4.3 pp on the
 test split, 3 seeds), after the schedule, the trunk and the resolution; its cause is still open.
+Sensor scaling (``--per-sensor``), ``--row "Ours (Dense, Inertial)" --image-size 128 --subjects 1`` and
+``7``, at aaf0708, two jobs side by side, ~680-730 s per fold: under the thesis's whole-image scaling the
+accelerometer (std ~0.6 g) shares the colour range with the gyroscope (std ~100-140 deg/s), so its
+row of the dense image is nearly constant. Each sensor mapped to [0, 1] first: 83.2 / 79.6 against
+70.1 / 75.0 unchanged (rerun beside them, the folds above to the digit; paired +13.1 / +4.6). The
+first measured lead on the dense inertial row's gap (3.5 pp on the test split): ahead on both folds,
+to be confirmed on folds 3 / 5 and on the test split, where it needs an inertial scaling parameter in
+notebook 02 (a rerun of its parts); the inertial images of Chapter 5 share the same scaling.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
@@ -181,6 +189,7 @@ from thesis_lib.params import load_parts
 from thesis_lib import representations
 from thesis_lib.representations.augment import AIS
 from thesis_lib.representations.cache import RepresentationCache
+from thesis_lib.representations.scaling import unit_range
 from thesis_lib.representations.cli import parse_params
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -200,6 +209,10 @@ ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
 ap.add_argument("--render", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one parameter of the row's renderer (e.g. center=true, reduce=false, thickness=2, "
                      "normalise=signal for sparse images); repeatable: a representation ablation")
+ap.add_argument("--per-sensor", action="store_true",
+                help="inertial rows: map the accelerometer (channels 0-2, g) and the gyroscope (3-5, deg/s) "
+                     "each to [0, 1] before rendering, as fused_scaling=per_modality does for the fused rows "
+                     "(the whole-image scaling leaves the accelerometer under 1 %% of the range)")
 ap.add_argument("--ais", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one AIS parameter of an AIS row (e.g. p=0.25, max_rotation=0, perspective=0); "
                      "repeatable: an augmentation ablation")
@@ -247,6 +260,14 @@ if ais_overrides and not spec.ais:
 # as notebook 02: AIS rows augment, others not
 augment = si.ais_for(spec.representation, spec.ais, **ais_overrides)
 samples, prereduced = si.row_samples(utd.records, spec)
+cache_id = si._cache_id(utd, spec)
+if args.per_sensor:
+    if spec.modality != "inertial":
+        raise SystemExit(f"--per-sensor needs an inertial row; {args.row!r} draws {spec.modality}")
+    # the two sensors of UTD-MHAD's IMU, each with one affine map (its axes' relations kept)
+    samples = [s.with_data(np.concatenate([unit_range(s.with_data(s.data[:, :3])).data,
+                                           unit_range(s.with_data(s.data[:, 3:])).data], axis=1)) for s in samples]
+    cache_id += "/per_sensor"  # other samples: a cache entry of their own
 folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
 if args.subjects:
     folds = [(fit, val) for fit, val in folds if int(np.unique(utd.groups[val])[0]) in args.subjects]
@@ -262,15 +283,15 @@ with tempfile.TemporaryDirectory() as logs:
         cache = results_dir("default") / "cache" / "representations"
         if render_overrides:  # the row's renderer parameters with the ablated ones (a cache entry of their own)
             params = {**si.image_params(spec.representation, recipe.image_size, prereduced), **render_overrides}
-            images = RepresentationCache(cache).build(samples, spec.representation, params, si._cache_id(utd, spec),
-                                                      progress=False)
+            images = RepresentationCache(cache).build(samples, spec.representation, params, cache_id, progress=False)
         else:
-            images = si.build_images(samples, spec.representation, recipe.image_size, si._cache_id(utd, spec),
+            images = si.build_images(samples, spec.representation, recipe.image_size, cache_id,
                                      cache_root=cache, prereduced=prereduced)
         run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
         # every line names its run
         tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size, "epochs": recipe.epochs, "ais": spec.ais,
-               "ais_set": ais_overrides, "render_set": render_overrides}
+               "ais_set": ais_overrides, "render_set": render_overrides,
+               "per_sensor": args.per_sensor}
         scores = []
         for fit, val in folds:
             s = int(np.unique(utd.groups[val])[0])
