@@ -90,7 +90,9 @@ class EveryEpochEvaluation(L.Callback):
                              image_size=self.config.image_size, normalize=self.config.normalize,
                              normalize_embeddings=self.config.normalize_embeddings)
         self.curve.append(float(res.accuracy))
-        torch.set_rng_state(states[0]), np.random.set_state(states[1]), random.setstate(states[2])
+        torch.set_rng_state(states[0])
+        np.random.set_state(states[1])
+        random.setstate(states[2])
 
 
 p = load_parts("04_one_shot_dml", "default")[args.part]

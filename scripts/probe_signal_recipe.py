@@ -161,7 +161,8 @@ accelerometer (std ~0.6 g) shares the colour range with the gyroscope (std ~100-
 row of the dense image is nearly constant. Each sensor mapped to [0, 1] first: 83.2 / 79.6 against
 70.1 / 75.0 unchanged (rerun beside them, the folds above to the digit; paired +13.1 / +4.6). The
 first measured lead on the dense inertial row's gap (3.5 pp on the test split): ahead on both folds,
-to be confirmed on folds 3 / 5 and on the test split, where it needs an inertial scaling parameter in
+held-out subject 3 (beside CI, against the 128 px fold above) 86.1 against 79.6 (+6.5); to be
+confirmed on fold 5 and on the test split, where it needs an inertial scaling parameter in
 notebook 02 (a rerun of its parts); the inertial images of Chapter 5 share the same scaling.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
@@ -280,13 +281,10 @@ with tempfile.TemporaryDirectory() as logs:
             recipe = dataclasses.replace(recipe, image_size=args.image_size)
         if args.epochs is not None:
             recipe = dataclasses.replace(recipe, epochs=args.epochs)
-        cache = results_dir("default") / "cache" / "representations"
-        if render_overrides:  # the row's renderer parameters with the ablated ones (a cache entry of their own)
-            params = {**si.image_params(spec.representation, recipe.image_size, prereduced), **render_overrides}
-            images = RepresentationCache(cache).build(samples, spec.representation, params, cache_id, progress=False)
-        else:
-            images = si.build_images(samples, spec.representation, recipe.image_size, cache_id,
-                                     cache_root=cache, prereduced=prereduced)
+        # the row's renderer parameters (si.build_images's), with any ablated ones: their own cache entry
+        params = {**si.image_params(spec.representation, recipe.image_size, prereduced), **render_overrides}
+        images = RepresentationCache(results_dir("default") / "cache" / "representations").build(
+            samples, spec.representation, params, cache_id, progress=False)
         run_cfg = dataclasses.replace(recipe.config(cfg), **overrides)
         # every line names its run
         tag = {"recipe": name, "set": overrides, "image_size": recipe.image_size, "epochs": recipe.epochs, "ais": spec.ais,
