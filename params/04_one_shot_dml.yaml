@@ -60,6 +60,17 @@ fused_scaling: per_modality    # thesis: whole_image
 # (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
 inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
 modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
+# Epochs by auxiliary-set size (table 5_epochs_by_size, part `epochs`): the search trains on 15 classes,
+# Table 5.3's rows on 23 down to 3. The chosen recipe is trained for each candidate epochs on K of actions
+# 1-23 and scored on the other 23 - K (the search's draws); per modality and K, the fewest epochs within one
+# paired SE of the best. A first probe (scripts/probe_one_shot_recipe.py, skeleton, six draws, paired to
+# 10 epochs): 3 classes 1 epoch +2.3 +- 1.4, 7 classes +7.3 +- 2.6, 11 classes -4.2 +- 2.6; inertial at
+# 15 classes -15.8 +- 4.4.
+epochs_search_sizes: [3, 7, 11]  # K (the other 23 - K held out); above 11 the recipe's epochs (chosen at 15)
+epochs_search_candidates: [1, 3, 10]  # 10: the recipe's own
+epochs_search_modalities: [skeleton, inertial, fused]  # Table 5.3's columns (5.4 trains inertial)
+epochs_by_auxiliary: {}        # the fixed rule where no epochs search runs ({}: `epochs` everywhere; the
+                               # default's training parts carry the measured one)
 # The fixed recipe (where `recipes` is empty). The default's training parts carry the search's
 # choice in params/default/04_one_shot_dml.yaml ("ResNet-18 random, 32 px, 10 ep" since the six-draw
 # search; "... 20 ep", the three-draw search's choice, below).

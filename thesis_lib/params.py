@@ -185,6 +185,10 @@ class OneShotDml(NotebookParams):
     fused_scaling: Literal["whole_image", "per_modality"]  # the fused column's images (representations.scaling)
     inertial_search_sizes: list[int]  # image sizes tried on inertial images after the search ([]: none)
     modality_image_size: dict[str, int]  # image size by training modality where not image_size
+    epochs_search_sizes: list[int]  # auxiliary-set sizes K at which the recipe's epochs are measured ([]: none)
+    epochs_search_candidates: list[int]  # the epochs tried at each size
+    epochs_search_modalities: list[Literal["skeleton", "inertial", "fused"]]  # the images they are tried on
+    epochs_by_auxiliary: dict[str, dict[int, int]]  # {modality: {K: epochs}}: runs on at most K classes
     trunk: str  # "resnet18" or "efficientnet_lite0/1/2"
     weights_path: str | None  # "imagenet" (Lite wheels), a local state dict, or None (random init)
     image_size: int

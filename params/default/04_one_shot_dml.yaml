@@ -6,7 +6,7 @@
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: []}             # the recipe search, fused scaling and inertial sizes, 57 min
+  search: {tables: [], epochs_search_sizes: []}  # the recipe search, fused scaling and inertial sizes, 57 min
   # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
@@ -18,5 +18,10 @@ parts:
     weights_path: null
     image_size: 32
     epochs: 10
+    epochs_search_sizes: []
+    # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it)
+    epochs_by_auxiliary: {}
+  # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
+  epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 17 min
   ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status, 12 min

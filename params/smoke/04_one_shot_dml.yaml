@@ -13,3 +13,6 @@ inertial_search_sizes: [32]    # the size search's code, once
 modality_image_size: {}
 utd_per_class: 2
 ntu_per_class: 2
+epochs_search_sizes: [21]      # the epochs search's code, once (2 classes held out)
+epochs_search_candidates: [1]
+epochs_search_modalities: [skeleton]

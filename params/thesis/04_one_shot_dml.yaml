@@ -12,6 +12,7 @@ recipes: []                    # no search: the thesis's recipe
 fused_scaling: whole_image     # §3.3.2 / §5.5.3 as printed: the fused image scaled as a whole
 inertial_search_sizes: []      # no search
 modality_image_size: {}        # every modality at the thesis's 224 px
+epochs_search_sizes: []        # no search: 100 epochs on every auxiliary set, as the thesis
 image_size: 224
 epochs: 100
 optimizer: rmsprop

@@ -342,5 +342,6 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
                for name in TRAINING_PARTS)
     # the training parts cover the profile's tables once; the search part trains none
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
-    assert set(parts) == {"search"} | set(TRAINING_PARTS) and parts["search"]["tables"] == []
+    assert set(parts) == {"search", "epochs"} | set(TRAINING_PARTS)
+    assert parts["search"]["tables"] == parts["epochs"]["tables"] == []
     assert sorted(t for name in TRAINING_PARTS for t in parts[name]["tables"]) == sorted(whole)

@@ -37,6 +37,11 @@ Protocols and the rules the thesis leaves open:
   five example sequences exist here (one per basic motion), so :func:`regenerable` marks these
   cells *not regenerated* unless a full real Simitate tree is opened.
 
+CPU recipe (profiles ``smoke``/``default``): :func:`recipe_search` picks trunk, image size and
+epochs on held-out auxiliary classes; :func:`epochs_search` then measures the epochs again at
+smaller auxiliary sets (a random-init trunk overfits 3 or 7 classes within a few epochs), and
+``RunSettings.epochs_by_auxiliary`` applies that choice by the number of auxiliary classes.
+
 Model selection never sees an evaluation class: the final epoch, or (``selection="val"``) the best
 one-shot accuracy on auxiliary classes held out by
 :func:`~thesis_lib.data.one_shot.carve_validation_classes`; where too few auxiliary classes remain
@@ -449,10 +454,21 @@ class RunSettings:
     # image size by *training* modality where it differs from ``image_size`` (e.g. the 50 Hz IMU's
     # images, which lose their time detail at the skeleton's 32 px: :func:`image_size_search`)
     modality_image_size: Mapping[str, int] = field(default_factory=dict)
+    # epochs by training modality and auxiliary-set size, where they differ from ``config.max_epochs``:
+    # ``{modality: {K: epochs}}``, measured at K training classes (:func:`epochs_search`); a run with n
+    # auxiliary classes takes the entry of the smallest K >= n, and none above the largest K
+    epochs_by_auxiliary: Mapping[str, Mapping[int, int]] = field(default_factory=dict)
 
     def image_size_for(self, modality: str) -> int:
         """The square input size of a run that trains on ``modality``'s images."""
         return int(self.modality_image_size.get(modality, self.image_size))
+
+    def epochs_for(self, modality: str, n_auxiliary: int | None) -> int:
+        """The epochs of a run on ``n_auxiliary`` classes of ``modality`` (None: every class of the
+        dataset, as Table 5.5): the measured entry nearest at or above ``n_auxiliary``, else the base's."""
+        table = {int(k): int(v) for k, v in self.epochs_by_auxiliary.get(modality, {}).items()}
+        at_or_above = [k for k in table if n_auxiliary is not None and k >= int(n_auxiliary)]
+        return table[min(at_or_above)] if at_or_above else int(self.config.max_epochs)
 
 
 def lite_trunk(arch: str = "efficientnet_lite0", weights_path: str | None = "imagenet") -> Callable:
@@ -510,9 +526,10 @@ def spec_config(spec: OneShotSpec, settings: RunSettings, seed: int) -> MetricLe
     changes: dict[str, Any] = {**recipe, "seed": int(seed), "image_size": settings.image_size_for(spec.modality)}
     if spec.embedding_size is not None:
         changes["embedding_size"] = int(spec.embedding_size)
+    epochs = settings.epochs_for(spec.modality, spec.n_auxiliary)
     factor = settings.epoch_factor.get(spec.table, 1)
-    if factor != 1:
-        changes["max_epochs"] = max(1, int(round(cfg.max_epochs * factor)))
+    if factor != 1 or epochs != cfg.max_epochs:
+        changes["max_epochs"] = max(1, int(round(epochs * factor)))
     return dataclasses.replace(cfg, **changes)
 
 
@@ -797,6 +814,57 @@ def best_image_size(results: Mapping[int, SearchResult]) -> int:
     return sizes[one_standard_error_choice([results[n].accuracies for n in sizes])]
 
 
+def epochs_search(dataset, settings: RunSettings, sizes: Sequence[int], candidates: Sequence[int], *,
+                  modalities: Sequence[str] = ("skeleton",), draws: Sequence[int] = (0,),
+                  bank: ImageBank | None = None) -> dict[tuple[str, int], dict[int, SearchResult]]:
+    """``settings``' recipe for each of ``candidates`` epochs, trained on K of the search's auxiliary
+    actions 1-23 and scored one-shot on the other 23 - K, for each K in ``sizes`` and each modality:
+    the measurement behind the profiles' ``epochs_by_auxiliary`` (Table 5.3's small auxiliary sets
+    train on as few as 3 classes, where the 15 classes of the recipe search say little). Returns
+    ``{(modality, K): {epochs: result}}``; only auxiliary actions of the 23/4 row are used."""
+    total = search_spec().n_auxiliary
+    plain = dataclasses.replace(settings, epochs_by_auxiliary={})  # the epochs under test, nothing else
+    out = {}
+    for modality in modalities:
+        spec = dataclasses.replace(search_spec(), modality=modality)
+        for k in sizes:
+            if not 2 <= int(k) <= total - 2:
+                raise ValueError(f"training sizes must lie in 2..{total - 2} of the {total} auxiliary actions, not {k}")
+            recipes = [Recipe(f"{e} ep", image_size=settings.image_size, epochs=int(e)) for e in sorted(candidates)]
+            res = recipe_search(spec, dataset, plain, recipes, val_classes=total - int(k), draws=draws, bank=bank)
+            out[(modality, int(k))] = {r.recipe.epochs: r for r in res}
+    return out
+
+
+def best_epochs(results: Mapping[int, SearchResult]) -> int:
+    """The fewest epochs within one paired standard error of the highest mean (the rule of
+    :func:`best_recipe`, fewer epochs being cheaper and, on small sets, less overfitted)."""
+    epochs = sorted(results)
+    return epochs[one_standard_error_choice([results[e].accuracies for e in epochs])]
+
+
+def epochs_rule(results: Mapping[tuple[str, int], Mapping[int, SearchResult]]) -> dict[str, dict[int, int]]:
+    """:func:`epochs_search` as the ``epochs_by_auxiliary`` it chooses: ``{modality: {K: epochs}}``."""
+    out: dict[str, dict[int, int]] = {}
+    for (modality, k), by_epochs in results.items():
+        out.setdefault(modality, {})[k] = best_epochs(by_epochs)
+    return out
+
+
+EPOCHS_HEADER = ("modality", "training classes", "held-out classes", "epochs", "validation accuracy",
+                 "std over draws", "per draw", "chosen", "chance", "seconds")
+
+
+def epochs_rows(results: Mapping[tuple[str, int], Mapping[int, SearchResult]]) -> list[list]:
+    """:func:`epochs_search` as a table (%): one row per modality, size and epochs, the choice marked."""
+    rule = epochs_rule(results)
+    total = search_spec().n_auxiliary
+    return [[m, k, total - k, e, round(percent(r.mean), 1), round(percent(r.std), 1),
+             " / ".join(f"{percent(a):.1f}" for a in r.accuracies), "yes" if rule[m][k] == e else "",
+             round(percent(r.chance), 1), round(r.seconds, 1)]
+            for (m, k), by_epochs in results.items() for e, r in sorted(by_epochs.items())]
+
+
 def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
     """:func:`fused_scaling_search` as a table (%): one row per scaling."""
     return [[sc, round(percent(r.mean), 1), round(percent(r.std), 1), len(r.accuracies), round(percent(r.chance), 1),
@@ -964,6 +1032,7 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
            "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
            "fused_scaling_search", "FUSED_SCALING_HEADER", "fused_scaling_rows", "image_size_search",
-           "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size",
+           "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size", "epochs_search", "best_epochs", "epochs_rule",
+           "EPOCHS_HEADER", "epochs_rows",
            "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
            "DRAW_HEADER", "draw_rows", "UMAP_FIGURES", "umap_figures", "auxiliary_curves", "auxiliary_figure", "thesis_curves"]
