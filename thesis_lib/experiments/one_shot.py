@@ -740,7 +740,8 @@ def search_spec() -> OneShotSpec:
 
 
 def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Sequence[Recipe], *,
-                  val_classes: int, draws: Sequence[int] = (0,), bank: ImageBank | None = None) -> list[SearchResult]:
+                  val_classes: int, draws: Sequence[int] = (0,), bank: ImageBank | None = None,
+                  desc: str | None = None) -> list[SearchResult]:
     """Each recipe trained on ``spec``'s auxiliary classes less ``val_classes`` held-out ones, and
     scored one-shot on those (reference rule as the protocol's), once per held-out draw.
 
@@ -753,7 +754,7 @@ def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Se
     labels = np.asarray(dataset.labels, dtype=np.int64)
     split = split_for(spec, dataset)
     out = []
-    for recipe in steps(recipes, f"Recipe search ({spec.label()})", label=lambda r: r.name):
+    for recipe in steps(recipes, desc or f"Recipe search ({spec.label()})", label=lambda r: r.name):
         s = recipe.settings(settings)
         accs, t0 = [], time.perf_counter()
         for d in draws:
@@ -831,7 +832,8 @@ def epochs_search(dataset, settings: RunSettings, sizes: Sequence[int], candidat
             if not 2 <= int(k) <= total - 2:
                 raise ValueError(f"training sizes must lie in 2..{total - 2} of the {total} auxiliary actions, not {k}")
             recipes = [Recipe(f"{e} ep", image_size=settings.image_size, epochs=int(e)) for e in sorted(candidates)]
-            res = recipe_search(spec, dataset, plain, recipes, val_classes=total - int(k), draws=draws, bank=bank)
+            res = recipe_search(spec, dataset, plain, recipes, val_classes=total - int(k), draws=draws, bank=bank,
+                                desc=f"Epochs ({modality}, {k} classes train, {total - int(k)} held out)")
             out[(modality, int(k))] = {r.recipe.epochs: r for r in res}
     return out
 
