@@ -234,6 +234,65 @@ def test_a_run_trains_at_its_training_modalitys_image_size():
     assert dml.RunSettings(TINY, image_size=32).image_size_for("inertial") == 32
 
 
+def test_epochs_by_auxiliary_takes_the_smallest_measured_size_at_or_above():
+    base = dataclasses.replace(TINY, max_epochs=10)
+    st = dml.RunSettings(base, epochs_by_auxiliary={"skeleton": {3: 1, 7: 2, 11: 10}, "inertial": {7: 3}})
+    assert [st.epochs_for("skeleton", n) for n in (1, 3, 4, 7, 8, 11, 15, 23)] == [1, 1, 2, 2, 10, 10, 10, 10]
+    assert st.epochs_for("skeleton", None) == 10  # every class (Table 5.5): the base's
+    assert [st.epochs_for("inertial", n) for n in (6, 7, 8)] == [3, 3, 10]
+    assert st.epochs_for("fused", 3) == 10 and dml.RunSettings(base).epochs_for("skeleton", 3) == 10
+    # the spec's modality and auxiliary size decide its run; Table 5.4's 6-class rows follow the 7
+    by = {(s.table, s.row, s.column): s for t in ("5.3", "5.4") for s in dml.TABLE_SPECS[t]}
+    assert dml.spec_config(by[("5.3", "3 train / 24 val", "Skl.")], st, 0).max_epochs == 1
+    assert dml.spec_config(by[("5.3", "7 train / 20 val", "Skl.")], st, 0).max_epochs == 2
+    assert dml.spec_config(by[("5.3", "19 train / 8 val", "Skl.")], st, 0).max_epochs == 10
+    assert dml.spec_config(by[("5.3", "3 train / 24 val", "Fused")], st, 0).max_epochs == 10
+    assert dml.spec_config(by[("5.4", "6 train / 21 val, Left leg", "Accuracy")], st, 0).max_epochs == 3
+    # the thesis's doubled epochs of Table 5.9 apply on top
+    doubled = dataclasses.replace(by[("5.3", "3 train / 24 val", "Skl.")], table="5.9")
+    assert dml.spec_config(doubled, st, 0).max_epochs == 2
+
+
+def test_epochs_search_trains_k_auxiliary_classes_and_scores_the_rest(tmp_path, monkeypatch):
+    ds = _synthetic_utd(tmp_path)
+    seen = []
+    real_fit = dml.fit_spec
+
+    def spy(spec, images, labels, split, config, **kw):
+        seen.append((spec.modality, split, config.max_epochs))
+        return real_fit(spec, images, labels, split, config, **kw)
+
+    monkeypatch.setattr(dml, "fit_spec", spy)
+    # the base's own rule must not leak into the epochs under test
+    base = dml.RunSettings(TINY, image_size=16, epochs_by_auxiliary={"skeleton": {23: 5}, "inertial": {23: 5}})
+    res = dml.epochs_search(ds, base, [20, 18], [2, 1], modalities=["skeleton", "inertial"], draws=(0, 1))
+    assert list(res) == [("skeleton", 20), ("skeleton", 18), ("inertial", 20), ("inertial", 18)]
+    assert all(list(by) == [1, 2] and all(len(r.accuracies) == 2 for r in by.values()) for by in res.values())
+    assert [(m, len(sp.auxiliary_classes), len(sp.evaluation_classes), e) for m, sp, e in seen[:4]] == [
+        ("skeleton", 20, 3, 1), ("skeleton", 20, 3, 1), ("skeleton", 20, 3, 2), ("skeleton", 20, 3, 2)]
+    y = np.asarray(ds.labels)
+    for _, sp, _ in seen:
+        used = np.concatenate([sp.auxiliary, sp.queries, sp.references])
+        assert set(y[used]) <= set(range(23)), "an evaluation class of the 23/4 row was used"
+        assert not set(sp.evaluation_classes) & set(sp.auxiliary_classes)
+    rows = dml.epochs_rows(res)
+    assert len(rows) == 8 and rows[0][:4] == ["skeleton", 20, 3, 1]
+    assert all(sum(r[7] == "yes" for r in rows if r[:2] == [m, k]) == 1 for m, k in res)
+    assert set(dml.epochs_rule(res)) == {"skeleton", "inertial"}
+    with pytest.raises(ValueError, match="training sizes"):
+        dml.epochs_search(ds, base, [22], [1])
+
+
+def test_best_epochs_takes_the_fewest_within_one_paired_standard_error():
+    mk = lambda accs: dml.SearchResult(dml.Recipe("r"), accs, 1.0, "t", 0.1)
+    # 1 epoch ahead on every draw; then 10 epochs ahead by more than the noise; then a tie within it
+    assert dml.best_epochs({10: mk([0.40, 0.42, 0.45]), 1: mk([0.48, 0.47, 0.50])}) == 1
+    assert dml.best_epochs({1: mk([0.50, 0.52, 0.55]), 10: mk([0.58, 0.57, 0.60])}) == 10
+    assert dml.best_epochs({1: mk([0.55, 0.50, 0.60]), 3: mk([0.56, 0.52, 0.58]), 10: mk([0.50, 0.60, 0.61])}) == 1
+    res = {("skeleton", 3): {1: mk([0.5, 0.6]), 10: mk([0.3, 0.4])}, ("inertial", 3): {1: mk([0.2]), 10: mk([0.6])}}
+    assert dml.epochs_rule(res) == {"skeleton": {3: 1}, "inertial": {3: 10}}
+
+
 def test_best_recipe_takes_the_first_listed_within_one_paired_standard_error():
     mk = lambda name, accs, sec: dml.SearchResult(dml.Recipe(name, image_size=16, epochs=1), accs, sec, "t", 0.2)
     # one draw: no standard error, so only the best (or an exact tie, listed first) qualifies
@@ -340,7 +399,21 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["search"]["inertial_search_sizes"])
     assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
                for name in TRAINING_PARTS)
-    # the training parts cover the profile's tables once; the search part trains none
+    # the epochs by auxiliary-set size follow the committed epochs table (best_epochs' rule per modality and size)
+    by: dict = {}
+    for r in committed_table("5_epochs_by_size"):
+        by.setdefault((r["modality"], int(r["training classes"])), {})[int(r["epochs"])] = [
+            float(a) for a in r["per draw"].split(" / ")]
+    epochs = parts["epochs"]
+    assert sorted(by) == sorted((m, k) for m in epochs["epochs_search_modalities"] for k in epochs["epochs_search_sizes"])
+    assert all(sorted(v) == sorted(epochs["epochs_search_candidates"]) for v in by.values())
+    rule: dict = {}
+    for (m, k), runs in by.items():
+        order = sorted(runs)  # fewest first, as best_epochs
+        rule.setdefault(m, {})[k] = order[one_standard_error_choice([runs[e] for e in order])]
+    assert all(parts[name]["epochs_by_auxiliary"] == rule for name in TRAINING_PARTS), rule
+    assert epochs["epochs"] == parts["utd"]["epochs"] and epochs["epochs_by_auxiliary"] == {}
+    # the training parts cover the profile's tables once; the search parts train none
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
     assert set(parts) == {"search", "epochs"} | set(TRAINING_PARTS)
     assert parts["search"]["tables"] == parts["epochs"]["tables"] == []
