@@ -66,8 +66,9 @@ With 7 or fewer training classes the random-init trunk is best after one epoch a
 from 11 classes on, and for the inertial images, the 10 epochs stay best. A recipe per auxiliary-set
 size would thus raise Table 5.3's 7/20 and 3/24 rows by a few points on this evidence (the
 evaluation-class curves of ``scripts/probe_one_shot_selection.py`` peak in epochs 1-2 there too),
-far from closing their 10-29 pp gaps. Notebook 04's search does not choose it yet: it would need
-the search to run at several training-set sizes and a rerun of all four parts (~2 h 10 min).
+far from closing their 10-29 pp gaps. Notebook 04's part ``epochs`` now makes this measurement for
+every modality (``one_shot.epochs_search``, table ``5_epochs_by_size``; its skeleton rows repeat the
+numbers above to the digit), and the training parts train by the rule it chooses.
 """
 import argparse
 import dataclasses

@@ -1,8 +1,9 @@
-# default (CPU, 2 cores, one thread, in four parts): the base (params/04_one_shot_dml.yaml) is this
-# profile; its header lists the deviations from the thesis. The search runs once; the other parts
-# train with the fixed recipe of the base, which is its choice. `regenerate --only 04.utd` (or
-# 04.search, 04.transfer, 04.ntu) reruns one part. Table 5.3 with its class draws is one part and
-# Tables 5.4-5.5 another, so that the two run side by side, each on one core, after the search.
+# default (CPU, 2 cores, one thread, in five parts): the base (params/04_one_shot_dml.yaml) is this
+# profile; its header lists the deviations from the thesis. The two searches run once each (`search`:
+# recipe, fused scaling, inertial image size; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary
+# classes); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search,
+# 04.epochs, 04.transfer, 04.ntu) reruns one part. The two searches run side by side, then Table 5.3
+# with its class draws beside Tables 5.4-5.5 and the NTU-120 stand-in, each on one core.
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
