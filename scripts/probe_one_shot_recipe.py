@@ -69,12 +69,20 @@ evaluation-class curves of ``scripts/probe_one_shot_selection.py`` peak in epoch
 far from closing their 10-29 pp gaps. Notebook 04's part ``epochs`` now makes this measurement for
 every modality (``one_shot.epochs_search``, table ``5_epochs_by_size``; its skeleton rows repeat the
 numbers above to the digit), and the training parts train by the rule it chooses.
+
+Measured at f22a627 (one thread, beside another job), the sensor scaling that explains much of
+Chapter 3's dense inertial gap (``scripts/probe_signal_recipe.py --per-sensor``): inertial images,
+15 train / 8 held out, ResNet-18 random 64 px 10 ep, six draws: whole-image 63.1 (77.7 / 53.3 / 47.6
+/ 67.3 / 73.4 / 59.3; draws 0-2 the search's inertial-size table to the digit), ``--per-sensor`` 63.0
+(71.7 / 56.5 / 54.4 / 57.3 / 76.2 / 61.7), paired -0.1 +- 2.6 SE: the one-shot inertial images gain
+nothing from it, so the inertial column's gap has another cause.
 """
 import argparse
 import dataclasses
 import json
 import time
 
+import numpy as np
 import torch
 import yaml
 
@@ -92,9 +100,28 @@ ap.add_argument("--modality", default="skeleton", choices=["skeleton", "inertial
 ap.add_argument("--val-classes", type=int, default=None,
                 help="auxiliary actions held out per draw, of actions 1-23 (default: the parameters' 8)")
 ap.add_argument("--draws", type=int, nargs="+", default=None, help="held-out draws (default: the parameters')")
+ap.add_argument("--per-sensor", action="store_true",
+                help="inertial images: the accelerometer (channels 0-2) and the gyroscope (3-5) each mapped to "
+                     "[0, 1] before rendering, instead of the whole image's range (a representation ablation)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
+if args.per_sensor:
+    if args.modality != "inertial":
+        raise SystemExit(f"--per-sensor needs --modality inertial, not {args.modality}")
+    from thesis_lib.representations.scaling import unit_range
+
+    whole = dml.modality_sample
+
+    def per_sensor(record, modality, fused_scaling="whole_image"):
+        s = whole(record, modality, fused_scaling)
+        if modality != "inertial":
+            return s
+        # one affine map per sensor (its axes' relations kept), as scripts/probe_signal_recipe.py --per-sensor
+        return s.with_data(np.concatenate([unit_range(s.with_data(s.data[:, :3])).data,
+                                           unit_range(s.with_data(s.data[:, 3:])).data], axis=1))
+
+    dml.modality_sample = per_sensor  # ImageBank renders through the module's name
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
@@ -133,4 +160,4 @@ for recipe in recipes:
                       "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
-                      "threads": args.threads}), flush=True)
+                      "threads": args.threads, "per_sensor": args.per_sensor}), flush=True)

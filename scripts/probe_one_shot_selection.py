@@ -18,7 +18,7 @@ reported as a diagnostic of the gap to the thesis and never as a table cell.
 
 Measured at 9bda6f1 on the 2-core machine that wrote notebook 04's committed cells (one thread,
 beside another probe job; seed 0, the default's recipe: ResNet-18 random, 32 px, inertial 64 px,
-10 epochs). Every final-epoch value below that the committed tables hold as a single seed repeats
+10 epochs for every cell, before the epochs by auxiliary-set size: ``--epochs 10`` repeats them). Every final-epoch value below that the committed tables hold as a single seed repeats
 it to the digit (e.g. Table 5.3 inertial 23/4 53.66, 15/12 48.92; fused 23/4 92.68), so the
 training is the cell's own. Final epoch -> best over the 10 epochs (its epoch), thesis:
 - Table 5.3, skeleton: 23/4 95.9 -> 96.8 (9), 92.7; 19/8 76.4 -> 80.5 (5), 74.8; 15/12 75.7 -> 81.6
@@ -44,6 +44,16 @@ within 5 pp of it: one measured part of the gap, not all of it (3/24 skeleton st
 Validation, not the evaluation classes, decides what the default may use: on held-out auxiliary
 classes (``scripts/probe_one_shot_recipe.py``, its docstring) fewer epochs gain 2-7 pp with 3-7
 training classes and lose from 11 on.
+
+Measured at f22a627 (one thread, two jobs side by side), the two Table 5.3 cells the epochs rule
+lowered, seeds 0 / 1 / 2, ``--rows "11 train" --columns Inertial Fused`` with the part's rule and
+with ``--epochs 10``: inertial 11/16 at 1 epoch 31.2 / 34.4 / 26.9 (mean 30.8) against 38.9 / 35.6 /
+37.0 (37.2) at 10; fused 11/16 at 3 epochs 46.8 / 44.7 / 54.7 (48.7) against 54.1 / 54.5 / 54.9
+(54.5). The committed one-seed drops are not seed noise: at 11 auxiliary classes the held-out-class
+ties (inertial 43.6 / 46.0 / 42.8 for 1 / 3 / 10 epochs) do not carry to the evaluation classes. One
+visible difference: the validation classes are drawn from actions 1-23, whose IMU sits on the wrist
+except for 22-23, while every Table 5.3 evaluation set holds the thigh actions 24-27. The rule is
+left as the validation chose it (changing it on this evidence would select on the test split).
 """
 import argparse
 import copy
@@ -102,8 +112,10 @@ config = MetricLearningConfig(trunk=trunk, weights_path=weights, normalize=norma
                               batch_size=p["batch_size"], m_per_class=p["m_per_class"], selection="last",
                               recalibrate_bn=p["recalibrate_bn"], num_workers=0, accelerator="cpu", devices=1,
                               seed=p["seed"])
+# the part's epochs by auxiliary-set size, unless --epochs sets one number for every cell
 settings = dml.RunSettings(config, image_size=p["image_size"], keep_embeddings=False, fused_scaling=p["fused_scaling"],
-                           modality_image_size=p["modality_image_size"])
+                           modality_image_size=p["modality_image_size"],
+                           epochs_by_auxiliary={} if args.epochs else p["epochs_by_auxiliary"])
 utd = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
 labels = np.asarray(utd.labels, dtype=np.int64)
 bank = dml.ImageBank(utd)

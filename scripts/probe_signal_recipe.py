@@ -161,9 +161,11 @@ accelerometer (std ~0.6 g) shares the colour range with the gyroscope (std ~100-
 row of the dense image is nearly constant. Each sensor mapped to [0, 1] first: 83.2 / 79.6 against
 70.1 / 75.0 unchanged (rerun beside them, the folds above to the digit; paired +13.1 / +4.6). The
 first measured lead on the dense inertial row's gap (3.5 pp on the test split): ahead on both folds,
-held-out subject 3 (beside CI, against the 128 px fold above) 86.1 against 79.6 (+6.5); to be
-confirmed on fold 5 and on the test split, where it needs an inertial scaling parameter in
-notebook 02 (a rerun of its parts); the inertial images of Chapter 5 share the same scaling.
+held-out subject 3 (beside CI, against the 128 px fold above) 86.1 against 79.6 (+6.5), subject 5
+(at f22a627, beside notebook 04's parts) 79.6 against 75.9 (+3.7): over the four folds 82.1 against
+75.2, paired +7.0 +- 2.1 SE, ahead on every fold. Still to be confirmed on the test split, where it
+needs an inertial scaling parameter in notebook 02 (a rerun of its parts); the inertial images of
+Chapter 5 share the same scaling (``scripts/probe_one_shot_recipe.py --per-sensor``).
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
