@@ -70,7 +70,7 @@ far from closing their 10-29 pp gaps. Notebook 04's part ``epochs`` now makes th
 every modality (``one_shot.epochs_search``, table ``5_epochs_by_size``; its skeleton rows repeat the
 numbers above to the digit), and the training parts train by the rule it chooses.
 
-Measured at f22a627 (one thread, beside another job), the sensor scaling that explains much of
+Measured at f22a627 with ``--per-sensor`` (one thread, beside another job), the sensor scaling that explains much of
 Chapter 3's dense inertial gap (``scripts/probe_signal_recipe.py --per-sensor``): inertial images,
 15 train / 8 held out, ResNet-18 random 64 px 10 ep, six draws: whole-image 63.1 (77.7 / 53.3 / 47.6
 / 67.3 / 73.4 / 59.3; draws 0-2 the search's inertial-size table to the digit), ``--per-sensor`` 63.0
@@ -82,10 +82,10 @@ import dataclasses
 import json
 import time
 
-import numpy as np
 import torch
 import yaml
 
+from _sensor_scaling import per_sensor
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
@@ -109,19 +109,13 @@ torch.set_num_threads(args.threads)
 if args.per_sensor:
     if args.modality != "inertial":
         raise SystemExit(f"--per-sensor needs --modality inertial, not {args.modality}")
-    from thesis_lib.representations.scaling import unit_range
-
     whole = dml.modality_sample
 
-    def per_sensor(record, modality, fused_scaling="whole_image"):
+    def scaled_sample(record, modality, fused_scaling="whole_image"):
         s = whole(record, modality, fused_scaling)
-        if modality != "inertial":
-            return s
-        # one affine map per sensor (its axes' relations kept), as scripts/probe_signal_recipe.py --per-sensor
-        return s.with_data(np.concatenate([unit_range(s.with_data(s.data[:, :3])).data,
-                                           unit_range(s.with_data(s.data[:, 3:])).data], axis=1))
+        return per_sensor(s) if modality == "inertial" else s
 
-    dml.modality_sample = per_sensor  # ImageBank renders through the module's name
+    dml.modality_sample = scaled_sample  # ImageBank renders through the module's name
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}

@@ -184,6 +184,7 @@ import time
 import numpy as np
 import torch
 
+from _sensor_scaling import per_sensor
 from thesis_lib.config import results_dir
 from thesis_lib.data import registry
 from thesis_lib.experiments import signal_images as si
@@ -192,7 +193,6 @@ from thesis_lib.params import load_parts
 from thesis_lib import representations
 from thesis_lib.representations.augment import AIS
 from thesis_lib.representations.cache import RepresentationCache
-from thesis_lib.representations.scaling import unit_range
 from thesis_lib.representations.cli import parse_params
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -267,9 +267,7 @@ cache_id = si._cache_id(utd, spec)
 if args.per_sensor:
     if spec.modality != "inertial":
         raise SystemExit(f"--per-sensor needs an inertial row; {args.row!r} draws {spec.modality}")
-    # the two sensors of UTD-MHAD's IMU, each with one affine map (its axes' relations kept)
-    samples = [s.with_data(np.concatenate([unit_range(s.with_data(s.data[:, :3])).data,
-                                           unit_range(s.with_data(s.data[:, 3:])).data], axis=1)) for s in samples]
+    samples = [per_sensor(s) for s in samples]
     cache_id += "/per_sensor"  # other samples: a cache entry of their own
 folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
 if args.subjects:
