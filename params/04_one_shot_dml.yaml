@@ -45,7 +45,7 @@ search_val_classes: 8          # auxiliary actions held out per draw (15 train)
 # ranked the two leaders in opposite orders on two machines while six tie them (Lite0 ImageNet 64 px
 # minus ResNet-18 32 px 20 ep: +0.6 +- 3.2 pp, scripts/probe_one_shot_recipe.py).
 search_draws: [0, 1, 2, 3, 4, 5]  # held-out draws (carve_validation_classes seeds)
-modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial image-size tables' draws (as measured)
+modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial size and scaling tables' draws
 # The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
 # [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's
 # scaling over the whole image, which leaves the skeleton ~1 % of the colour range next to the IMU's
@@ -59,6 +59,13 @@ fused_scaling: per_modality    # thesis: whole_image
 # (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
 inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
 modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
+# Inertial images' value scaling (table 5_inertial_scaling of the search part, at the size above): the
+# thesis scales the image as a whole, where the gyroscope's deg/s leave the accelerometer's g a flat colour;
+# per_sensor maps each sensor to [0, 1] first. Each draw holds out the thigh-IMU auxiliary actions 22 and 23
+# beside six wrist ones, as every Table 5.3/5.4 evaluation set holds thigh actions; whole_image stays unless
+# per_sensor leads by more than one paired SE (a test checks the choice against the table). Measured first
+# with scripts/probe_one_shot_recipe.py (its docstring): wrist-only draws saw no difference (-0.1 +- 2.6 SE).
+inertial_scaling: per_sensor   # thesis: whole_image
 # Epochs by auxiliary-set size (table 5_epochs_by_size, part `epochs`): the search trains on 15 classes,
 # Table 5.3's rows on 23 down to 3. The chosen recipe is trained for each candidate epochs on K of actions
 # 1-23 and scored on the other 23 - K (the search's draws); per modality and K, the fewest epochs within one

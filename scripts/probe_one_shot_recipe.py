@@ -82,13 +82,15 @@ import dataclasses
 import json
 import time
 
+import numpy as np
 import torch
 import yaml
 
-from _sensor_scaling import per_sensor
+from thesis_lib.data import one_shot as protocols
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
+from thesis_lib.representations.sensor_scaling import per_sensor
 from thesis_lib.training.metric_learning import MetricLearningConfig
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -103,9 +105,33 @@ ap.add_argument("--draws", type=int, nargs="+", default=None, help="held-out dra
 ap.add_argument("--per-sensor", action="store_true",
                 help="inertial images: the accelerometer (channels 0-2) and the gyroscope (3-5) each mapped to "
                      "[0, 1] before rendering, instead of the whole image's range (a representation ablation)")
+ap.add_argument("--thigh-held-out", action="store_true",
+                help="every draw holds out the auxiliary set's thigh-IMU actions (22, 23) and val-classes - 2 "
+                     "wrist actions drawn as usual, so that the held-out classes mix both placements as every "
+                     "Table 5.3 evaluation set does (24-27 are thigh actions); the training classes are wrist only")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
+if args.thigh_held_out:
+    carve = protocols.carve_validation_classes
+
+    def carve_with_thigh(split, labels, subjects, trials, n_classes, seed, **kw):
+        """The thigh auxiliary actions always held out; the wrist ones drawn by ``carve``."""
+        y = np.asarray(labels)
+        thigh = tuple(c for c in split.auxiliary_classes if c in protocols.PLACEMENT_CLASSES["thigh"])
+        wrist = tuple(c for c in split.auxiliary_classes if c not in thigh)
+        wrist_split = dataclasses.replace(split, auxiliary=split.auxiliary[np.isin(y[split.auxiliary], wrist)],
+                                          auxiliary_classes=wrist)
+        fit, val = carve(wrist_split, labels, subjects, trials, n_classes - len(thigh), seed, **kw)
+        members = split.auxiliary[np.isin(y[split.auxiliary], thigh)]
+        refs = protocols.references_for(labels, subjects, trials, thigh)
+        held = tuple(val.evaluation_classes) + thigh
+        val = dataclasses.replace(val, queries=np.concatenate([val.queries, np.setdiff1d(members, refs)]),
+                                  references=np.concatenate([val.references, refs]), evaluation_classes=held,
+                                  info={**val.info, "validation_classes": held})
+        return fit, val
+
+    protocols.carve_validation_classes = carve_with_thigh  # recipe_search calls it through the module
 if args.per_sensor:
     if args.modality != "inertial":
         raise SystemExit(f"--per-sensor needs --modality inertial, not {args.modality}")
@@ -154,4 +180,5 @@ for recipe in recipes:
                       "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
-                      "threads": args.threads, "per_sensor": args.per_sensor}), flush=True)
+                      "threads": args.threads, "per_sensor": args.per_sensor,
+                      "thigh_held_out": args.thigh_held_out}), flush=True)

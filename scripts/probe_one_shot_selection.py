@@ -68,7 +68,9 @@ import torch
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
+from thesis_lib.representations.sensor_scaling import per_sensor
 from thesis_lib.training.metric_learning import MetricLearningConfig, build_embedder, evaluate_split, fit_and_evaluate
+
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--table", default="5.3", choices=["5.3", "5.4", "5.5"], help="the UTD-MHAD table (default 5.3)")
@@ -77,9 +79,20 @@ ap.add_argument("--columns", nargs="+", default=None, help="only these columns (
 ap.add_argument("--seeds", type=int, nargs="+", default=[0], help="training seeds (default 0)")
 ap.add_argument("--epochs", type=int, default=None, help="epochs instead of the part's (the schedule scales with them)")
 ap.add_argument("--part", default="utd", help="the notebook 04 part whose parameters train (default utd)")
+ap.add_argument("--per-sensor", action="store_true",
+                help="inertial images: the accelerometer (channels 0-2) and the gyroscope (3-5) each mapped to "
+                     "[0, 1] before rendering, instead of the whole image's range (a representation ablation)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
+if args.per_sensor:
+    whole = dml.modality_sample
+
+    def scaled_sample(record, modality, fused_scaling="whole_image"):
+        s = whole(record, modality, fused_scaling)
+        return per_sensor(s) if modality == "inertial" else s
+
+    dml.modality_sample = scaled_sample  # ImageBank renders through the module's name
 
 
 class EveryEpochEvaluation(L.Callback):
@@ -145,5 +158,5 @@ for spec in specs:
         print(json.dumps({"table": spec.table, "row": spec.row, "column": spec.column, "seed": seed,
                           "epochs": cfg.max_epochs, "image_size": cfg.image_size, "final_epoch": round(100 * run.accuracy, 2),
                           "curve_final": curve[-1], "best_over_epochs": curve[best], "best_epoch": best + 1,
-                          "gain": round(curve[best] - 100 * run.accuracy, 2), "curve": curve,
+                          "gain": round(curve[best] - 100 * run.accuracy, 2), "curve": curve, "per_sensor": args.per_sensor,
                           "seconds": round(time.perf_counter() - t0)}), flush=True)

@@ -184,7 +184,6 @@ import time
 import numpy as np
 import torch
 
-from _sensor_scaling import per_sensor
 from thesis_lib.config import results_dir
 from thesis_lib.data import registry
 from thesis_lib.experiments import signal_images as si
@@ -194,6 +193,7 @@ from thesis_lib import representations
 from thesis_lib.representations.augment import AIS
 from thesis_lib.representations.cache import RepresentationCache
 from thesis_lib.representations.cli import parse_params
+from thesis_lib.representations.sensor_scaling import per_sensor
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("recipes", nargs="+", help="recipe names from the base parameters' `recipes`")

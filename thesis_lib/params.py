@@ -181,10 +181,11 @@ class OneShotDml(NotebookParams):
     recipes: list[dict[str, Any]]  # candidate CPU recipes (one_shot.Recipe fields); []: the fixed recipe
     search_val_classes: int  # auxiliary classes held out per search draw
     search_draws: list[int]  # held-out class draws of the search
-    modality_search_draws: list[int]  # held-out class draws of the fused-scaling and inertial image-size tables
+    modality_search_draws: list[int]  # held-out class draws of the fused-scaling and inertial size and scaling tables
     fused_scaling: Literal["whole_image", "per_modality"]  # the fused column's images (representations.scaling)
     inertial_search_sizes: list[int]  # image sizes tried on inertial images after the search ([]: none)
     modality_image_size: dict[str, int]  # image size by training modality where not image_size
+    inertial_scaling: Literal["whole_image", "per_sensor"]  # the inertial images (one_shot.INERTIAL_SCALINGS)
     epochs_search_sizes: list[int]  # auxiliary-set sizes K at which the recipe's epochs are measured ([]: none)
     epochs_search_candidates: list[int]  # the epochs tried at each size
     epochs_search_modalities: list[Literal["skeleton", "inertial", "fused"]]  # the images they are tried on

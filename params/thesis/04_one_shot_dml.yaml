@@ -10,6 +10,7 @@ tables: ["5.1", "5.2", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10"]
 other_seeds: [0, 1, 2]
 recipes: []                    # no search: the thesis's recipe
 fused_scaling: whole_image     # §3.3.2 / §5.5.3 as printed: the fused image scaled as a whole
+inertial_scaling: whole_image  # §3.3.2 as printed: the inertial image scaled as a whole
 inertial_search_sizes: []      # no search
 modality_image_size: {}        # every modality at the thesis's 224 px
 epochs_search_sizes: []        # no search: 100 epochs on every auxiliary set, as the thesis

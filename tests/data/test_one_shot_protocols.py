@@ -152,3 +152,28 @@ def test_carve_validation_classes():
     assert len(fit.auxiliary) + len(val.queries) + len(val.references) == len(split.auxiliary)
     fit.check(y)
     val.check(y)
+
+
+def test_carve_validation_classes_always_holds_out_the_given_classes():
+    y, s, t = grid()
+    split = one_shot.auxiliary_reduction(y, s, t, 23)
+    thigh = [c for c in split.auxiliary_classes if c in one_shot.PLACEMENT_CLASSES["thigh"]]
+    assert thigh == [21, 22]  # actions 22 and 23
+    for seed in range(5):
+        fit, val = one_shot.carve_validation_classes(split, y, s, t, 8, seed=seed, always=thigh)
+        assert len(val.evaluation_classes) == 8 and set(thigh) <= set(val.evaluation_classes)
+        assert not set(thigh) & set(fit.auxiliary_classes) and not set(thigh) & set(y[fit.auxiliary])
+        assert list(y[val.references]) == list(val.evaluation_classes)
+        val.check(y)
+        # the other six are drawn as a plain draw of six from the remaining classes would draw them
+        rest = [c for c in split.auxiliary_classes if c not in thigh]
+        drawn = np.random.default_rng(seed).choice(rest, size=6, replace=False)
+        assert set(val.evaluation_classes) == set(thigh) | set(int(c) for c in drawn)
+    # without `always`, the draw is the one the search has always made
+    _, plain = one_shot.carve_validation_classes(split, y, s, t, 8, seed=3)
+    expected = np.sort(np.random.default_rng(3).choice(split.auxiliary_classes, size=8, replace=False))
+    assert list(plain.evaluation_classes) == [int(c) for c in expected]
+    with pytest.raises(ValueError, match="always-held-out classes"):
+        one_shot.carve_validation_classes(split, y, s, t, 8, seed=0, always=[25])  # an evaluation class
+    with pytest.raises(ValueError, match="always-held-out classes"):
+        one_shot.carve_validation_classes(split, y, s, t, 1, seed=0, always=thigh)

@@ -140,8 +140,55 @@ def test_fused_scaling_search_scores_every_scaling(tmp_path):
     ds = _synthetic_utd(tmp_path, per_class=3)
     res = dml.fused_scaling_search(ds, dml.RunSettings(TINY, image_size=16), val_classes=3, draws=(0,))
     assert list(res) == ["whole_image", "per_modality"]
-    rows = dml.fused_scaling_rows(res)
-    assert [r[0] for r in rows] == list(res) and all(0 <= r[1] <= 100 and r[3] == 1 for r in rows)
+    rows = dml.scaling_rows(res)
+    assert [r[0] for r in rows] == list(res) and all(0 <= r[1] <= 100 and "/" not in r[3] for r in rows)  # one draw
+
+
+def test_inertial_scaling_changes_only_the_inertial_images(tmp_path):
+    ds = _synthetic_utd(tmp_path, per_class=1)
+    bank, idx = dml.ImageBank(ds), [0, 1, 2]
+    imu = {sc: bank.images("inertial", "dense", 16, idx, "whole_image", sc) for sc in dml.INERTIAL_SCALINGS}
+    assert any(not np.array_equal(imu["whole_image"][i], imu["per_sensor"][i]) for i in idx)
+    assert np.array_equal(bank.images("inertial", "dense", 16, idx)[0], imu["whole_image"][0])  # keyed, no stale hit
+    skl = [bank.images("skeleton", "dense", 16, idx, "whole_image", sc)[0] for sc in dml.INERTIAL_SCALINGS]
+    fused = [bank.images("fused", "dense", 16, idx, "per_modality", sc)[0] for sc in dml.INERTIAL_SCALINGS]
+    assert skl[0] is skl[1] and fused[0] is fused[1]  # the other images are rendered once
+    sample = dml.modality_sample(ds.records[0], "inertial", inertial_scaling="per_sensor")
+    for part in (sample.data[:, :3], sample.data[:, 3:]):  # accelerometer, gyroscope
+        assert float(part.min()) == 0.0 and float(part.max()) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="inertial scaling must be one of"):
+        dml.modality_sample(ds.records[0], "inertial", inertial_scaling="per_channel")
+
+
+def test_inertial_scaling_search_holds_out_the_thigh_actions_in_every_draw(tmp_path, monkeypatch):
+    ds = _synthetic_utd(tmp_path, per_class=3)
+    held = []
+    real_fit = dml.fit_spec
+
+    def spy(spec, images, labels, split, config, **kw):
+        held.append((tuple(split.evaluation_classes), set(np.asarray(labels)[split.auxiliary])))
+        return real_fit(spec, images, labels, split, config, **kw)
+
+    monkeypatch.setattr(dml, "fit_spec", spy)
+    base = dml.RunSettings(TINY, image_size=16, modality_image_size={"inertial": 24})
+    res = dml.inertial_scaling_search(ds, base, val_classes=4, draws=(0, 1))
+    assert list(res) == list(dml.INERTIAL_SCALINGS) == ["whole_image", "per_sensor"]
+    assert len(held) == 4 and all(len(r.accuracies) == 2 for r in res.values())
+    for evaluated, trained in held:
+        assert {21, 22} <= set(evaluated) and len(evaluated) == 4  # actions 22 and 23, and two drawn ones
+        assert not trained & set(evaluated) and trained <= set(range(21))  # only wrist actions 1-21 train
+    assert held[0] == held[2] and held[1] == held[3]  # the scalings are paired on the same draws
+    assert all(r.recipe.image_size == 24 for r in res.values())  # at the inertial runs' size
+
+
+def test_the_thesis_scaling_stays_unless_per_sensor_leads_by_more_than_one_standard_error():
+    def result(accs):
+        return dml.SearchResult(dml.Recipe("r"), accs, 0.0, "t", 0.1)
+
+    tie = {"whole_image": result([0.5, 0.6, 0.7]), "per_sensor": result([0.6, 0.5, 0.72])}  # +0.7 +- 5.8 SE
+    lead = {"whole_image": result([0.5, 0.6, 0.7]), "per_sensor": result([0.6, 0.7, 0.78])}  # +9.3 +- 0.7 SE
+    assert dml.best_inertial_scaling(tie) == "whole_image"
+    assert dml.best_inertial_scaling(lead) == "per_sensor"
 
 
 def test_validation_selection_uses_only_auxiliary_classes(tmp_path):
@@ -201,9 +248,9 @@ def test_image_size_search_scores_each_size_on_the_modalitys_auxiliary_images(tm
     seen = []
     real_images = dml.ImageBank.images
 
-    def spy(self, modality, kind, size, indices, fused_scaling="whole_image"):
+    def spy(self, modality, kind, size, indices, *scalings):
         seen.append((modality, size, set(np.asarray(ds.labels)[np.asarray(indices)])))
-        return real_images(self, modality, kind, size, indices, fused_scaling)
+        return real_images(self, modality, kind, size, indices, *scalings)
 
     monkeypatch.setattr(dml.ImageBank, "images", spy)
     # the base's own inertial size must not leak into the sizes under test

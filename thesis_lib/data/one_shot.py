@@ -235,20 +235,28 @@ def table_5_3(labels, subjects, trials, modality: str | None = None) -> list[One
 
 
 def carve_validation_classes(split: OneShotSplit, labels, subjects, trials, n_classes: int, seed: int, *,
-                             reference: tuple[int, int] = REFERENCE) -> tuple[OneShotSplit, OneShotSplit]:
+                             reference: tuple[int, int] = REFERENCE,
+                             always: Sequence[int] = ()) -> tuple[OneShotSplit, OneShotSplit]:
     """Hold out ``n_classes`` auxiliary classes (seeded) as a one-shot validation split.
 
     Returns ``(fit_split, validation_split)``: the first trains on the remaining auxiliary classes
     and keeps the evaluation part of ``split`` untouched; the second has the held-out auxiliary
     classes as its evaluation classes (references by the same ``reference`` rule, falling back to
     the lowest-index sample of a class that lacks it), for selecting a model without ever looking
-    at evaluation classes.
+    at evaluation classes. ``always``: auxiliary classes held out in every draw, the other
+    ``n_classes - len(always)`` drawn from the rest (e.g. the thigh-IMU actions, so that the
+    held-out classes mix both sensor placements as the evaluation sets do).
     """
     y, s, t = _arrays(labels, subjects, trials)
     aux = split.auxiliary_classes
     if not 1 <= n_classes < len(aux):
         raise ValueError(f"need 1 <= n_classes < {len(aux)} auxiliary classes, got {n_classes}")
-    held = tuple(int(c) for c in np.sort(np.random.default_rng(seed).choice(aux, size=n_classes, replace=False)))
+    always = tuple(int(c) for c in always)
+    if not set(always) <= set(aux) or len(always) > n_classes:
+        raise ValueError(f"always-held-out classes {always} must be at most {n_classes} of the auxiliary classes {aux}")
+    rest = [c for c in aux if c not in always]
+    drawn = np.random.default_rng(seed).choice(rest, size=n_classes - len(always), replace=False)
+    held = tuple(int(c) for c in np.sort(np.concatenate([np.asarray(always, dtype=np.int64), drawn])))
     keep = tuple(c for c in aux if c not in held)
     in_aux = np.zeros(len(y), dtype=bool)
     in_aux[split.auxiliary] = True

@@ -388,17 +388,30 @@ def render_params(kind: str, size: int) -> dict:
     raise ValueError(f"no one-shot image parameters for representation {kind!r}")
 
 
-def modality_sample(record, modality: str, fused_scaling: str = "whole_image"):
+def modality_sample(record, modality: str, fused_scaling: str = "whole_image", inertial_scaling: str = "whole_image"):
     """The sample of one record that a modality's image is drawn from; ``fused`` is
     S_fused = (S_imu | S_skl) with both resampled to the shorter (the skeleton's) length (§5.5.3),
     each part first scaled as ``fused_scaling`` asks (:mod:`thesis_lib.representations.scaling`;
-    the thesis's ``whole_image`` leaves the skeleton about 1 % of the colour range in UTD-MHAD)."""
+    the thesis's ``whole_image`` leaves the skeleton about 1 % of the colour range in UTD-MHAD).
+    ``inertial_scaling`` is that of the inertial images (:data:`INERTIAL_SCALINGS`): the thesis's
+    ``whole_image``, or ``per_sensor`` (accelerometer and gyroscope each to [0, 1] first,
+    :mod:`thesis_lib.representations.sensor_scaling`); the fused images keep their IMU part as it is."""
     if modality == "fused":
         from ..representations.fusion import fuse_samples
         from ..representations.scaling import scale_parts
 
         return fuse_samples(scale_parts([record["inertial"], record["skeleton"]], fused_scaling), length="min")
-    return record[modality] if modality in record else record.primary
+    if inertial_scaling not in INERTIAL_SCALINGS:
+        raise ValueError(f"inertial scaling must be one of {INERTIAL_SCALINGS}, not {inertial_scaling!r}")
+    sample = record[modality] if modality in record else record.primary
+    if modality == "inertial" and inertial_scaling == "per_sensor":
+        from ..representations.sensor_scaling import per_sensor
+
+        return per_sensor(sample)
+    return sample
+
+
+INERTIAL_SCALINGS = ("whole_image", "per_sensor")  # the thesis's; each IMU sensor to [0, 1] first
 
 
 class _Images:
@@ -425,16 +438,17 @@ class ImageBank:
         self.dataset = dataset
         self._store: dict[tuple, dict[int, np.ndarray]] = {}
 
-    def images(self, modality: str, kind: str, size: int, indices, fused_scaling: str = "whole_image") -> _Images:
+    def images(self, modality: str, kind: str, size: int, indices, fused_scaling: str = "whole_image",
+               inertial_scaling: str = "whole_image") -> _Images:
         from ..representations import render
 
-        # the scaling only changes fused images; keying the others by it would render them twice
-        scaling = fused_scaling if modality == "fused" else None
+        # each scaling changes one modality's images; keying the others by it would render them twice
+        scaling = {"fused": fused_scaling, "inertial": inertial_scaling}.get(modality)
         store = self._store.setdefault((modality, kind, int(size), scaling), {})
         params = render_params(kind, size)
         for i in np.unique(np.asarray(indices, dtype=np.int64)):
             if int(i) not in store:
-                sample = modality_sample(self.dataset.records[int(i)], modality, fused_scaling)
+                sample = modality_sample(self.dataset.records[int(i)], modality, fused_scaling, inertial_scaling)
                 store[int(i)] = render(kind, sample, **params)
         return _Images(store, len(self.dataset))
 
@@ -451,6 +465,7 @@ class RunSettings:
     epoch_factor: Mapping[str, float] = field(default_factory=lambda: dict(EPOCH_FACTOR))
     keep_embeddings: bool = True  # keep the first seed's evaluation embeddings (UMAP figures)
     fused_scaling: str = "whole_image"  # how the fused image's parts are scaled (representations.scaling)
+    inertial_scaling: str = "whole_image"  # how the inertial images' sensors are scaled (INERTIAL_SCALINGS)
     # image size by *training* modality where it differs from ``image_size`` (e.g. the 50 Hz IMU's
     # images, which lose their time detail at the skeleton's 32 px: :func:`image_size_search`)
     modality_image_size: Mapping[str, int] = field(default_factory=dict)
@@ -624,10 +639,10 @@ def run(spec: OneShotSpec, dataset, settings: RunSettings, *, seeds: Sequence[in
             cfg = dataclasses.replace(cfg, selection="last")
         needed = np.concatenate([fit.auxiliary] + ([val.queries, val.references] if val is not None else []))
         # the training modality's images serve evaluation too, except in the inter-modal protocol
-        scaling = settings.fused_scaling
+        scaling = settings.fused_scaling, settings.inertial_scaling
         images = bank.images(train_mod, spec.kind, size, needed if eval_mod != train_mod else
-                             np.concatenate([needed, evaluated]), scaling)
-        eval_images = bank.images(eval_mod, spec.kind, size, evaluated, scaling) if eval_mod != train_mod else None
+                             np.concatenate([needed, evaluated]), *scaling)
+        eval_images = bank.images(eval_mod, spec.kind, size, evaluated, *scaling) if eval_mod != train_mod else None
         r, e = fit_spec(spec, images, labels, fit, cfg, eval_images=eval_images, val_split=val,
                         keep_embeddings=settings.keep_embeddings and i == 0)
         runs.append(r)
@@ -741,9 +756,10 @@ def search_spec() -> OneShotSpec:
 
 def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Sequence[Recipe], *,
                   val_classes: int, draws: Sequence[int] = (0,), bank: ImageBank | None = None,
-                  desc: str | None = None) -> list[SearchResult]:
+                  desc: str | None = None, always_held_out: Sequence[int] = ()) -> list[SearchResult]:
     """Each recipe trained on ``spec``'s auxiliary classes less ``val_classes`` held-out ones, and
-    scored one-shot on those (reference rule as the protocol's), once per held-out draw.
+    scored one-shot on those (reference rule as the protocol's), once per held-out draw
+    (``always_held_out``: classes held out in every draw, the rest drawn).
 
     Only auxiliary classes are used: the evaluation classes of every Table 5.3-5.5 row stay unseen,
     so the best recipe can be chosen here and then run on them once. Final epoch, no selection.
@@ -759,9 +775,11 @@ def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Se
         accs, t0 = [], time.perf_counter()
         for d in draws:
             _, val = protocols.carve_validation_classes(split, labels, dataset.meta["subject"],
-                                                        dataset.meta["replication"], val_classes, int(d))
+                                                        dataset.meta["replication"], val_classes, int(d),
+                                                        always=always_held_out)
             images = bank.images(spec.modality, spec.kind, s.image_size_for(spec.modality),
-                                 np.concatenate([val.auxiliary, val.queries, val.references]), s.fused_scaling)
+                                 np.concatenate([val.auxiliary, val.queries, val.references]), s.fused_scaling,
+                                 s.inertial_scaling)
             cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last")
             run_, _ = fit_spec(spec, images, labels, val, cfg)  # val: auxiliary = the rest, evaluation = held out
             accs.append(run_.accuracy)
@@ -782,7 +800,30 @@ def fused_scaling_search(dataset, settings: RunSettings, *, val_classes: int, dr
                               val_classes=val_classes, draws=draws, bank=bank)[0] for sc in FUSED_SCALINGS}
 
 
-FUSED_SCALING_HEADER = ("scaling", "validation accuracy", "std over draws", "draws", "chance", "seconds")
+SCALING_HEADER = ("scaling", "validation accuracy", "std over draws", "per draw", "chance", "seconds")
+
+
+def inertial_scaling_search(dataset, settings: RunSettings, *, val_classes: int, draws: Sequence[int] = (0,),
+                            bank: ImageBank | None = None) -> dict[str, SearchResult]:
+    """Each inertial scaling (:data:`INERTIAL_SCALINGS`) with ``settings``' recipe on inertial images
+    of the search's auxiliary actions, every draw holding out the thigh-IMU ones among them (22, 23)
+    beside ``val_classes - 2`` drawn wrist actions: every evaluation set of Tables 5.3 and 5.4 holds
+    thigh actions (24-27), and the accelerometer that this scaling changes tells them apart, so a
+    validation of wrist actions alone cannot see it. The measurement behind ``inertial_scaling``."""
+    spec = dataclasses.replace(search_spec(), modality="inertial")
+    thigh = [c for c in split_for(spec, dataset).auxiliary_classes if c in protocols.PLACEMENT_CLASSES["thigh"]]
+    recipe = Recipe("chosen recipe", image_size=settings.image_size_for("inertial"), epochs=settings.config.max_epochs)
+    plain = dataclasses.replace(settings, modality_image_size={})  # the recipe's image size is the inertial one
+    return {sc: recipe_search(spec, dataset, dataclasses.replace(plain, inertial_scaling=sc), [recipe],
+                              val_classes=val_classes, draws=draws, bank=bank, always_held_out=thigh)[0]
+            for sc in INERTIAL_SCALINGS}
+
+
+def best_inertial_scaling(results: Mapping[str, SearchResult]) -> str:
+    """The thesis's ``whole_image`` unless ``per_sensor`` leads by more than one paired standard error
+    (:func:`~thesis_lib.experiments.selection.one_standard_error_choice`, first listed = the thesis's)."""
+    names = list(INERTIAL_SCALINGS)
+    return names[one_standard_error_choice([results[n].accuracies for n in names])]
 
 
 def image_size_search(dataset, settings: RunSettings, sizes: Sequence[int], *, modality: str = "inertial",
@@ -867,10 +908,12 @@ def epochs_rows(results: Mapping[tuple[str, int], Mapping[int, SearchResult]]) -
             for (m, k), by_epochs in results.items() for e, r in sorted(by_epochs.items())]
 
 
-def fused_scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
-    """:func:`fused_scaling_search` as a table (%): one row per scaling."""
-    return [[sc, round(percent(r.mean), 1), round(percent(r.std), 1), len(r.accuracies), round(percent(r.chance), 1),
-             round(r.seconds, 1)] for sc, r in results.items()]
+def scaling_rows(results: Mapping[str, SearchResult]) -> list[list]:
+    """:func:`fused_scaling_search` or :func:`inertial_scaling_search` as a table (%): one row per
+    scaling, each draw's accuracy beside the mean (the draws are paired)."""
+    return [[sc, round(percent(r.mean), 1), round(percent(r.std), 1),
+             " / ".join(f"{percent(a):.1f}" for a in r.accuracies), round(percent(r.chance), 1), round(r.seconds, 1)]
+            for sc, r in results.items()]
 
 
 SEARCH_HEADER = ("recipe", "trunk", "image", "epochs", "validation accuracy", "std over draws", "per draw", "draws",
@@ -1033,7 +1076,8 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "ntu_protocol_rows", "cap_per_class", "utd_references", "simitate_split", "record_names", "regenerable", "split_for", "render_params",
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
            "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
-           "fused_scaling_search", "FUSED_SCALING_HEADER", "fused_scaling_rows", "image_size_search",
+           "fused_scaling_search", "SCALING_HEADER", "scaling_rows", "INERTIAL_SCALINGS",
+           "inertial_scaling_search", "best_inertial_scaling", "image_size_search",
            "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size", "epochs_search", "best_epochs", "epochs_rule",
            "EPOCHS_HEADER", "epochs_rows",
            "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
