@@ -76,6 +76,16 @@ Chapter 3's dense inertial gap (``scripts/probe_signal_recipe.py --per-sensor``)
 / 67.3 / 73.4 / 59.3; draws 0-2 the search's inertial-size table to the digit), ``--per-sensor`` 63.0
 (71.7 / 56.5 / 54.4 / 57.3 / 76.2 / 61.7), paired -0.1 +- 2.6 SE: the one-shot inertial images gain
 nothing from it, so the inertial column's gap has another cause.
+
+That validation held out wrist actions only (actions 1-21; 22-23 fall in a draw by chance), while every
+Table 5.3 evaluation set holds the thigh-IMU actions 24-27. Measured at 5e4ca33 with ``--thigh-held-out``
+(every draw holds out 22 and 23 beside six drawn wrist actions; 15 wrist actions train), same recipe, six
+draws, one thread beside two jobs: whole-image 49.8 (54.7 / 53.3 / 38.1 / 47.8 / 57.1 / 48.2), per-sensor
+59.5 (62.8 / 56.5 / 50.6 / 58.3 / 54.3 / 74.5), paired +9.6 +- 4.1 SE, ahead on five of six draws (draws
+0-2, notebook 04's modality draws: +7.9 +- 2.7). With the thigh actions among the held-out classes the
+scaling matters, as the test-split diagnostic of ``scripts/probe_one_shot_selection.py`` had shown first
+(this validation design was chosen after that diagnostic, which the notebook states). Notebook 04's search
+now makes this measurement (``one_shot.inertial_scaling_search``, table ``5_inertial_scaling``).
 """
 import argparse
 import dataclasses
@@ -90,7 +100,6 @@ from thesis_lib.data import one_shot as protocols
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
-from thesis_lib.representations.sensor_scaling import per_sensor
 from thesis_lib.training.metric_learning import MetricLearningConfig
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -102,9 +111,10 @@ ap.add_argument("--modality", default="skeleton", choices=["skeleton", "inertial
 ap.add_argument("--val-classes", type=int, default=None,
                 help="auxiliary actions held out per draw, of actions 1-23 (default: the parameters' 8)")
 ap.add_argument("--draws", type=int, nargs="+", default=None, help="held-out draws (default: the parameters')")
-ap.add_argument("--per-sensor", action="store_true",
-                help="inertial images: the accelerometer (channels 0-2) and the gyroscope (3-5) each mapped to "
-                     "[0, 1] before rendering, instead of the whole image's range (a representation ablation)")
+ap.add_argument("--inertial-scaling", choices=dml.INERTIAL_SCALINGS, default=None,
+                help="inertial images: whole_image (the thesis) or per_sensor (accelerometer and gyroscope each "
+                     "to [0, 1] before rendering); default: the part's parameter. The docstring's measurements that "
+                     "name --per-sensor were made with per_sensor, the others with whole_image")
 ap.add_argument("--thigh-held-out", action="store_true",
                 help="every draw holds out the auxiliary set's thigh-IMU actions (22, 23) and val-classes - 2 "
                      "wrist actions drawn as usual, so that the held-out classes mix both placements as every "
@@ -132,16 +142,6 @@ if args.thigh_held_out:
         return fit, val
 
     protocols.carve_validation_classes = carve_with_thigh  # recipe_search calls it through the module
-if args.per_sensor:
-    if args.modality != "inertial":
-        raise SystemExit(f"--per-sensor needs --modality inertial, not {args.modality}")
-    whole = dml.modality_sample
-
-    def scaled_sample(record, modality, fused_scaling="whole_image"):
-        s = whole(record, modality, fused_scaling)
-        return per_sensor(s) if modality == "inertial" else s
-
-    dml.modality_sample = scaled_sample  # ImageBank renders through the module's name
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
@@ -167,7 +167,8 @@ config = MetricLearningConfig(trunk=trunk, weights_path=weights, normalize=norma
                               recalibrate_bn=p["recalibrate_bn"], num_workers=0, accelerator="cpu", devices=1,
                               seed=p["seed"])
 settings = dml.RunSettings(config, image_size=p["image_size"], val_classes=p["val_classes"], keep_embeddings=False,
-                           fused_scaling=p["fused_scaling"])
+                           fused_scaling=p["fused_scaling"],
+                           inertial_scaling=args.inertial_scaling or p["inertial_scaling"])
 utd = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
 spec = dataclasses.replace(dml.search_spec(), modality=args.modality)
 val_classes = args.val_classes or p["search_val_classes"]
@@ -180,5 +181,5 @@ for recipe in recipes:
                       "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
-                      "threads": args.threads, "per_sensor": args.per_sensor,
+                      "threads": args.threads, "inertial_scaling": settings.inertial_scaling,
                       "thigh_held_out": args.thigh_held_out}), flush=True)

@@ -54,6 +54,22 @@ ties (inertial 43.6 / 46.0 / 42.8 for 1 / 3 / 10 epochs) do not carry to the eva
 visible difference: the validation classes are drawn from actions 1-23, whose IMU sits on the wrist
 except for 22-23, while every Table 5.3 evaluation set holds the thigh actions 24-27. The rule is
 left as the validation chose it (changing it on this evidence would select on the test split).
+
+Measured at 5e4ca33 (one thread, beside another probe job), the inertial images scaled per sensor
+(then ``--per-sensor``, now ``--inertial-scaling per_sensor``: accelerometer and gyroscope each to [0, 1]
+before rendering, where the whole-image range is the gyroscope's deg/s), seed 0, the part's epochs rule,
+final epoch (best over epochs), against the committed whole-image cells and the thesis:
+- Table 5.3 inertial: 23/4 77.2 (92.7) vs 53.7, thesis 81.3; 19/8 75.2 (80.9) vs 45.1, 74.0; 15/12 66.5
+  (69.5) vs 48.9, 63.5; 11/16 50.6 vs 31.2, 43.3; 7/20 40.7 vs 25.8, 41.3; 3/24 31.3 vs 22.7, 29.2.
+- Table 5.4: 21/6 wrist 75.0 vs 52.2, 80.4; 6/21 leg 24.8 vs 24.0, 28.3; 6/6 wrist 76.1 vs 40.8, 18.8;
+  6/6 leg 48.9 vs 44.6, 59.7.
+Every Table 5.3 inertial cell rises (+8.6 to +30.1 pp) to within 5 pp of the thesis or above it: the
+whole-image scaling, which leaves the accelerometer (g) a flat colour beside the gyroscope, is the measured
+cause of that column's gap. The evaluation sets hold the thigh-IMU actions 24-27, where the accelerometer's
+orientation to gravity tells sitting down from standing up; the recipe probe's wrist-only validation draws
+had seen no difference (``scripts/probe_one_shot_recipe.py``, its docstring). This is a diagnostic on the
+test split, not a choice: notebook 04's search chooses the scaling on held-out auxiliary classes that hold
+the thigh actions 22-23 (table ``5_inertial_scaling``).
 """
 import argparse
 import copy
@@ -68,7 +84,6 @@ import torch
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
-from thesis_lib.representations.sensor_scaling import per_sensor
 from thesis_lib.training.metric_learning import MetricLearningConfig, build_embedder, evaluate_split, fit_and_evaluate
 
 
@@ -79,20 +94,13 @@ ap.add_argument("--columns", nargs="+", default=None, help="only these columns (
 ap.add_argument("--seeds", type=int, nargs="+", default=[0], help="training seeds (default 0)")
 ap.add_argument("--epochs", type=int, default=None, help="epochs instead of the part's (the schedule scales with them)")
 ap.add_argument("--part", default="utd", help="the notebook 04 part whose parameters train (default utd)")
-ap.add_argument("--per-sensor", action="store_true",
-                help="inertial images: the accelerometer (channels 0-2) and the gyroscope (3-5) each mapped to "
-                     "[0, 1] before rendering, instead of the whole image's range (a representation ablation)")
+ap.add_argument("--inertial-scaling", choices=dml.INERTIAL_SCALINGS, default=None,
+                help="inertial images: whole_image (the thesis) or per_sensor (accelerometer and gyroscope each "
+                     "to [0, 1] before rendering); default: the part's parameter. The docstring's measurements that "
+                     "name --per-sensor were made with per_sensor, the others with whole_image")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
-if args.per_sensor:
-    whole = dml.modality_sample
-
-    def scaled_sample(record, modality, fused_scaling="whole_image"):
-        s = whole(record, modality, fused_scaling)
-        return per_sensor(s) if modality == "inertial" else s
-
-    dml.modality_sample = scaled_sample  # ImageBank renders through the module's name
 
 
 class EveryEpochEvaluation(L.Callback):
@@ -127,6 +135,7 @@ config = MetricLearningConfig(trunk=trunk, weights_path=weights, normalize=norma
                               seed=p["seed"])
 # the part's epochs by auxiliary-set size, unless --epochs sets one number for every cell
 settings = dml.RunSettings(config, image_size=p["image_size"], keep_embeddings=False, fused_scaling=p["fused_scaling"],
+                           inertial_scaling=args.inertial_scaling or p["inertial_scaling"],
                            modality_image_size=p["modality_image_size"],
                            epochs_by_auxiliary={} if args.epochs else p["epochs_by_auxiliary"])
 utd = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
@@ -142,9 +151,9 @@ for spec in specs:
     train_mod, eval_mod = spec.modality, spec.evaluation_modality or spec.modality
     size = settings.image_size_for(train_mod)
     evaluated = np.concatenate([split.queries, split.references])
-    images = bank.images(train_mod, spec.kind, size, np.concatenate([split.auxiliary, evaluated]), settings.fused_scaling)
-    eval_images = bank.images(eval_mod, spec.kind, size, evaluated, settings.fused_scaling) if eval_mod != train_mod \
-        else None
+    scaling = settings.fused_scaling, settings.inertial_scaling
+    images = bank.images(train_mod, spec.kind, size, np.concatenate([split.auxiliary, evaluated]), *scaling)
+    eval_images = bank.images(eval_mod, spec.kind, size, evaluated, *scaling) if eval_mod != train_mod else None
     for seed in args.seeds:
         cfg = dml.spec_config(spec, settings, seed)
         t0 = time.perf_counter()
@@ -158,5 +167,5 @@ for spec in specs:
         print(json.dumps({"table": spec.table, "row": spec.row, "column": spec.column, "seed": seed,
                           "epochs": cfg.max_epochs, "image_size": cfg.image_size, "final_epoch": round(100 * run.accuracy, 2),
                           "curve_final": curve[-1], "best_over_epochs": curve[best], "best_epoch": best + 1,
-                          "gain": round(curve[best] - 100 * run.accuracy, 2), "curve": curve, "per_sensor": args.per_sensor,
+                          "gain": round(curve[best] - 100 * run.accuracy, 2), "curve": curve, "inertial_scaling": settings.inertial_scaling,
                           "seconds": round(time.perf_counter() - t0)}), flush=True)
