@@ -21,11 +21,11 @@ parts:
     epochs: 10
     epochs_search_sizes: []
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
-    # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial
-    # 1 up to 11; fused 10, and 3 at 11), every other run the recipe's 10
+    # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
+    # scaled per sensor, 1 up to 7 and 3 at 11; fused 10, and 3 at 11), every other run the recipe's 10
     epochs_by_auxiliary:
       skeleton: {3: 1, 7: 1, 11: 10}
-      inertial: {3: 1, 7: 1, 11: 1}
+      inertial: {3: 1, 7: 1, 11: 3}
       fused: {3: 10, 7: 10, 11: 3}
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}

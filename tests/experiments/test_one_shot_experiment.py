@@ -439,6 +439,12 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     # the fused column follows the committed fused-scaling measurement (highest validation accuracy)
     scaling = max(committed_table("5_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
     assert all(parts[name]["fused_scaling"] == scaling for name in ("search",) + TRAINING_PARTS)
+    # the inertial images follow the committed inertial-scaling measurement (best_inertial_scaling's rule:
+    # the thesis's whole_image unless per_sensor leads by more than one paired SE), in every part
+    per_draw = {r["scaling"]: [float(a) for a in r["per draw"].split(" / ")] for r in committed_table("5_inertial_scaling")}
+    assert list(per_draw) == list(dml.INERTIAL_SCALINGS)
+    chosen = list(per_draw)[one_standard_error_choice(list(per_draw.values()))]
+    assert all(p["inertial_scaling"] == chosen for p in parts.values())
     # the inertial runs' image size follows the committed size measurement (highest mean, tie: smaller)
     sizes = committed_table("5_inertial_image_size")
     sizes = sorted(sizes, key=lambda r: int(r["image size (px)"]))  # smallest first, as best_image_size
