@@ -84,7 +84,8 @@ draws, one thread beside two jobs: whole-image 49.8 (54.7 / 53.3 / 38.1 / 47.8 /
 59.5 (62.8 / 56.5 / 50.6 / 58.3 / 54.3 / 74.5), paired +9.6 +- 4.1 SE, ahead on five of six draws (draws
 0-2, notebook 04's modality draws: +7.9 +- 2.7). With the thigh actions among the held-out classes the
 scaling matters, as the test-split diagnostic of ``scripts/probe_one_shot_selection.py`` had shown first
-(this validation design was chosen after that diagnostic, which the notebook states). Notebook 04's search
+(this validation design was chosen after that diagnostic: a weaker separation than a design fixed
+beforehand, said in the README and the parameters). Notebook 04's search
 now makes this measurement (``one_shot.inertial_scaling_search``, table ``5_inertial_scaling``).
 """
 import argparse
