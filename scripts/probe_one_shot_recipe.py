@@ -87,6 +87,13 @@ scaling matters, as the test-split diagnostic of ``scripts/probe_one_shot_select
 (this validation design was chosen after that diagnostic: a weaker separation than a design fixed
 beforehand, said in the README and the parameters). Notebook 04's search
 now makes this measurement (``one_shot.inertial_scaling_search``, table ``5_inertial_scaling``).
+
+Measured at 4a33613 with ``--modality fused --thigh-held-out [--fused-per-sensor]`` (the chosen recipe,
+ResNet-18 random 32 px 10 ep, six draws, two jobs side by side): the fused images' IMU part scaled as one
+block, as notebook 04 does (then ``per_modality`` for both parts), 74.3 (71.3 / 65.4 / 72.5 / 75.3 / 81.0 /
+80.2), per sensor first 69.5 (65.6 / 61.4 / 66.8 / 66.4 / 82.2 / 74.9): paired -4.7 +- 1.4 SE, behind on
+five of six draws. Beside the skeleton, the accelerometer's extra colour costs the fused images; the fused
+column's gap (6-29 pp in Table 5.3) has another cause, and the fused images keep their IMU part as it is.
 """
 import argparse
 import dataclasses
@@ -120,9 +127,28 @@ ap.add_argument("--thigh-held-out", action="store_true",
                 help="every draw holds out the auxiliary set's thigh-IMU actions (22, 23) and val-classes - 2 "
                      "wrist actions drawn as usual, so that the held-out classes mix both placements as every "
                      "Table 5.3 evaluation set does (24-27 are thigh actions); the training classes are wrist only")
+ap.add_argument("--fused-per-sensor", action="store_true",
+                help="fused images: the IMU part scaled per sensor before the fused scaling (an ablation; the "
+                     "library's fused images keep the IMU part as one block)")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
+if args.fused_per_sensor:
+    if args.modality != "fused":
+        raise SystemExit(f"--fused-per-sensor needs --modality fused, not {args.modality}")
+    library_sample = dml.modality_sample
+
+    def fused_per_sensor(record, modality, fused_scaling="whole_image", inertial_scaling="whole_image"):
+        if modality != "fused":
+            return library_sample(record, modality, fused_scaling, inertial_scaling)
+        from thesis_lib.representations.fusion import fuse_samples
+        from thesis_lib.representations.scaling import scale_parts
+        from thesis_lib.representations.sensor_scaling import per_sensor
+
+        parts = [per_sensor(record["inertial"]), record["skeleton"]]  # as one_shot.modality_sample, IMU per sensor
+        return fuse_samples(scale_parts(parts, fused_scaling), length="min")
+
+    dml.modality_sample = fused_per_sensor  # ImageBank renders through the module's name
 if args.thigh_held_out:
     carve = protocols.carve_validation_classes
 
@@ -183,4 +209,4 @@ for recipe in recipes:
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
                       "threads": args.threads, "inertial_scaling": settings.inertial_scaling,
-                      "thigh_held_out": args.thigh_held_out}), flush=True)
+                      "thigh_held_out": args.thigh_held_out, "fused_per_sensor": args.fused_per_sensor}), flush=True)
