@@ -100,7 +100,6 @@ import dataclasses
 import json
 import time
 
-import numpy as np
 import torch
 import yaml
 
@@ -149,26 +148,6 @@ if args.fused_per_sensor:
         return fuse_samples(scale_parts(parts, fused_scaling), length="min")
 
     dml.modality_sample = fused_per_sensor  # ImageBank renders through the module's name
-if args.thigh_held_out:
-    carve = protocols.carve_validation_classes
-
-    def carve_with_thigh(split, labels, subjects, trials, n_classes, seed, **kw):
-        """The thigh auxiliary actions always held out; the wrist ones drawn by ``carve``."""
-        y = np.asarray(labels)
-        thigh = tuple(c for c in split.auxiliary_classes if c in protocols.PLACEMENT_CLASSES["thigh"])
-        wrist = tuple(c for c in split.auxiliary_classes if c not in thigh)
-        wrist_split = dataclasses.replace(split, auxiliary=split.auxiliary[np.isin(y[split.auxiliary], wrist)],
-                                          auxiliary_classes=wrist)
-        fit, val = carve(wrist_split, labels, subjects, trials, n_classes - len(thigh), seed, **kw)
-        members = split.auxiliary[np.isin(y[split.auxiliary], thigh)]
-        refs = protocols.references_for(labels, subjects, trials, thigh)
-        held = tuple(val.evaluation_classes) + thigh
-        val = dataclasses.replace(val, queries=np.concatenate([val.queries, np.setdiff1d(members, refs)]),
-                                  references=np.concatenate([val.references, refs]), evaluation_classes=held,
-                                  info={**val.info, "validation_classes": held})
-        return fit, val
-
-    protocols.carve_validation_classes = carve_with_thigh  # recipe_search calls it through the module
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
@@ -201,9 +180,13 @@ spec = dataclasses.replace(dml.search_spec(), modality=args.modality)
 val_classes = args.val_classes or p["search_val_classes"]
 draws = args.draws or p["search_draws"]
 bank = dml.ImageBank(utd)
+# --thigh-held-out: the auxiliary set's thigh actions in every draw, as one_shot.inertial_scaling_search
+always = [c for c in dml.split_for(spec, utd).auxiliary_classes
+          if c in protocols.PLACEMENT_CLASSES["thigh"]] if args.thigh_held_out else []
 for recipe in recipes:
     t0 = time.perf_counter()
-    res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank)[0]
+    res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank,
+                            always_held_out=always)[0]
     print(json.dumps({"recipe": recipe.name, "modality": args.modality, "train_classes": 23 - val_classes,
                       "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
