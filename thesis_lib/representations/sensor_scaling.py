@@ -11,7 +11,9 @@ the thesis rejected.
 The sensors are read from the sample's channel names, ``<sensor>_<axis>`` (``acc_x`` ...
 ``gyro_z``), so nothing here is specific to one dataset. Measured on held-out training subjects
 (``scripts/probe_signal_recipe.py --per-sensor``) and on held-out auxiliary classes
-(``scripts/probe_one_shot_recipe.py --per-sensor``); the probes' docstrings hold the numbers.
+(``scripts/probe_one_shot_recipe.py --inertial-scaling per_sensor``); the probes' docstrings hold the
+numbers. The min-max map is :func:`.scaling.unit_range`'s, per sensor; it is repeated here rather than
+shared, since a change to :mod:`.scaling` would stale Chapter 3's regenerated results.
 Kept apart from :mod:`.scaling` (the parts of a fused image), which is a different question.
 """
 
