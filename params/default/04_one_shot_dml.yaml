@@ -7,12 +7,12 @@
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: [], epochs_search_sizes: []}  # the recipe search, fused scaling, inertial sizes and scaling, 1 h 08 min
+  search: {tables: [], epochs_search_sizes: []}  # the recipe search, fused scaling, inertial sizes and scaling, 1 h 16 min
   # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
   # search trains; it is left as it is, since the search part inherits it and a change would stale it.
-  utd: &train                      # real UTD-MHAD, Table 5.3 + the class draws, 33 min
+  utd: &train                      # real UTD-MHAD, Table 5.3 + the class draws and pixel baseline, 38 min
     tables: ["5.3"]
     recipes: []
     trunk: resnet18
@@ -29,5 +29,5 @@ parts:
       fused: {3: 10, 7: 10, 11: 3}
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
-  transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 11 min
-  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status, 12 min
+  transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 12 min
+  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status, 14 min
