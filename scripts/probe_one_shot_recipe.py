@@ -94,6 +94,15 @@ block, as notebook 04 does (then ``per_modality`` for both parts), 74.3 (71.3 / 
 80.2), per sensor first 69.5 (65.6 / 61.4 / 66.8 / 66.4 / 82.2 / 74.9): paired -4.7 +- 1.4 SE, behind on
 five of six draws. Beside the skeleton, the accelerometer's extra colour costs the fused images; the fused
 column's gap (6-29 pp in Table 5.3) has another cause, and the fused images keep their IMU part as it is.
+
+Measured at 8183b90 (fused, beside another probe) and f765aaa (Lite0, beside the CI job), one thread, the cause (``scripts/probe_fused_contrast.py``
+holds the rest): the chosen recipe on fused images, plain draws 0-5, 15 train / 8 held out, 72.8 (71.7 /
+65.4 / 68.5 / 71.8 / 83.9 / 75.4), beside the skeleton images' 70.4 on the same draws (the search). And the
+thesis's optimiser on the ImageNet stand-in, ``--recipe "{name: lite0 thesis optimiser, trunk:
+efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 10, optimizer: rmsprop, lr: 1.0e-6,
+schedule: none}" --val-classes 20 --draws 0 1 2 3 4 5`` (3 train): 23.3 +- 1.9 (24.9 / 25.6 / 21.0 / 21.6 /
+24.6 / 22.1), against the random ResNet-18's 40.0 after one epoch (notebook 04's epochs table) and the
+images' own pixels' 55.0: a pretrained trunk that barely moves does not keep what the pixels hold.
 """
 import argparse
 import dataclasses
