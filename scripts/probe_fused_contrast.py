@@ -48,6 +48,7 @@ import numpy as np
 from thesis_lib.data import one_shot as protocols
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
+from thesis_lib.experiments.pixel_baseline import pixel_embeddings
 from thesis_lib.metrics.one_shot import one_shot_evaluate
 from thesis_lib.representations import render
 from thesis_lib.representations.contrast import temporal_contrast, variance_share
@@ -58,10 +59,9 @@ from thesis_lib.training.classification import SignalImageDataset
 def as_trained(images: list[np.ndarray], size: int) -> np.ndarray:
     """The images as the default's trunk (ResNet-18) receives them: resized and normalised (ImageNet
     mean and std per channel) by the training dataset, N x H x W x 3."""
-    normalize = dml.trunk_from("resnet18")[2]
-    ds = SignalImageDataset(images, np.zeros(len(images), dtype=np.int64), np.arange(len(images)), image_size=size,
-                            normalize=normalize)
-    return np.stack([ds[i][0].numpy().transpose(1, 2, 0) for i in range(len(ds))])
+    flat = pixel_embeddings(images, np.zeros(len(images), dtype=np.int64), np.arange(len(images)), image_size=size,
+                            normalize=dml.trunk_from("resnet18")[2])
+    return flat.reshape(len(images), 3, size, size).transpose(0, 2, 3, 1)
 
 
 def row_groups(parts: dict[str, int], size: int) -> dict[str, np.ndarray]:
@@ -74,7 +74,7 @@ def row_groups(parts: dict[str, int], size: int) -> dict[str, np.ndarray]:
     return {name: np.flatnonzero((source >= lo) & (source < hi)) for name, lo, hi in zip(parts, bounds[:-1], bounds[1:])}
 
 
-def pixel_embeddings(dataset, modality: str, size: int, **scaling) -> np.ndarray:
+def column_pixels(dataset, modality: str, size: int, **scaling) -> np.ndarray:
     """Every sample's image, as the trunk receives it, flattened: the embedding of a trunk that learnt nothing."""
     images = [render("dense", dml.modality_sample(r, modality, **scaling), **dml.render_params("dense", size))
               for r in dataset.records]
@@ -144,7 +144,7 @@ def main(argv=None) -> None:
                    "inertial whole_image": ("inertial", {"inertial_scaling": "whole_image"}),
                    **{f"fused {f}": ("fused", {"fused_scaling": f}) for f in FUSED_SCALINGS}}
         for name, (modality, scaling) in columns.items():
-            x = pixel_embeddings(utd, modality, args.size, **scaling)
+            x = column_pixels(utd, modality, args.size, **scaling)
             print(json.dumps({"pixel_one_shot": name, "size": args.size,
                               "table_5_3_by_auxiliary_classes": pixel_one_shot(utd, x, modality),
                               "validation_by_held_out_classes": pixel_validation(utd, x, modality)}))
