@@ -103,6 +103,11 @@ efficientnet_lite0, weights_path: imagenet, image_size: 64, epochs: 10, optimize
 schedule: none}" --val-classes 20 --draws 0 1 2 3 4 5`` (3 train): 23.3 +- 1.9 (24.9 / 25.6 / 21.0 / 21.6 /
 24.6 / 22.1), against the random ResNet-18's 40.0 after one epoch (notebook 04's epochs table) and the
 images' own pixels' 55.0: a pretrained trunk that barely moves does not keep what the pixels hold.
+The random ResNet-18 untrained, ``--recipe "{name: R18 random 32px 0 ep, trunk: resnet18, image_size: 32,
+epochs: 0, schedule: none}" --val-classes N`` (batch-norm statistics recomputed, draws 0-5): 37.4 / 42.3 /
+43.6 / 46.3 with N = 20 / 16 / 12 / 8 (pixels 55.0 / 60.0 / 63.2 / 67.0; trained, notebook 04's search and
+epochs tables, 40.0 / 48.6 / 58.1 / 70.4): the embedder loses 18-21 pp of what the pixels hold before it
+trains, and training wins it back only with 15 classes.
 """
 import argparse
 import dataclasses
