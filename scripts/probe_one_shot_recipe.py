@@ -107,7 +107,8 @@ The random ResNet-18 untrained, ``--recipe "{name: R18 random 32px 0 ep, trunk: 
 epochs: 0, schedule: none}" --val-classes N`` (batch-norm statistics recomputed, draws 0-5): 37.4 / 42.3 /
 43.6 / 46.3 with N = 20 / 16 / 12 / 8 (pixels 55.0 / 60.0 / 63.2 / 67.0; trained, notebook 04's search and
 epochs tables, 40.0 / 48.6 / 58.1 / 70.4): the embedder loses 18-21 pp of what the pixels hold before it
-trains, and training wins it back only with 15 classes.
+trains, and training wins it back only with 15 classes. At ``image_size`` 64 and 128 (N = 20) the untrained
+embedder scores 36.9 and 35.8: a larger input does not keep more.
 """
 import argparse
 import dataclasses
