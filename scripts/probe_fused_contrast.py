@@ -48,12 +48,12 @@ import numpy as np
 from thesis_lib.data import one_shot as protocols
 from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
-from thesis_lib.experiments.pixel_baseline import pixel_embeddings
-from thesis_lib.metrics.one_shot import one_shot_evaluate
+from thesis_lib.experiments.pixel_baseline import pixel_baseline, pixel_embeddings
 from thesis_lib.representations import render
 from thesis_lib.representations.contrast import temporal_contrast, variance_share
 from thesis_lib.representations.scaling import FUSED_SCALINGS
 from thesis_lib.training.classification import SignalImageDataset
+from thesis_lib.training.metric_learning import MetricLearningConfig
 
 
 def as_trained(images: list[np.ndarray], size: int) -> np.ndarray:
@@ -74,36 +74,31 @@ def row_groups(parts: dict[str, int], size: int) -> dict[str, np.ndarray]:
     return {name: np.flatnonzero((source >= lo) & (source < hi)) for name, lo, hi in zip(parts, bounds[:-1], bounds[1:])}
 
 
-def column_pixels(dataset, modality: str, size: int, **scaling) -> np.ndarray:
-    """Every sample's image, as the trunk receives it, flattened: the embedding of a trunk that learnt nothing."""
-    images = [render("dense", dml.modality_sample(r, modality, **scaling), **dml.render_params("dense", size))
-              for r in dataset.records]
-    return as_trained(images, size).reshape(len(images), -1)
+def pixel_settings(size: int, **scaling) -> dml.RunSettings:
+    """Notebook 04's default trunk settings (ResNet-18's input normalisation) at ``size`` px for every modality."""
+    trunk, weights, normalize = dml.trunk_from("resnet18")
+    config = MetricLearningConfig(trunk=trunk, weights_path=weights, normalize=normalize)
+    return dml.RunSettings(config, image_size=size, **scaling)
 
 
-def pixel_accuracy(x: np.ndarray, labels: np.ndarray, split) -> float:
-    res = one_shot_evaluate(x[split.queries], labels[split.queries], x[split.references], labels[split.references])
-    return round(100 * res.accuracy, 1)
+def pixel_one_shot(dataset, settings: dml.RunSettings, column: str, bank: dml.ImageBank) -> dict[int, float]:
+    """Table 5.3's column with pixel embeddings (%), by auxiliary classes: notebook 04's pixel baseline at
+    this script's size. Nothing is trained or chosen, so the evaluation split serves."""
+    return {s.n_auxiliary: round(100 * pixel_baseline(s, dataset, settings, bank=bank), 1)
+            for s in dml.specs(["5.3"]) if s.column == column}
 
 
-def pixel_one_shot(dataset, x: np.ndarray, modality: str, sizes=(23, 19, 15, 11, 7, 3)) -> dict[int, float]:
-    """Table 5.3's one-shot accuracy (%) with pixel embeddings ``x``. Nothing is trained or chosen, so
-    the evaluation split serves."""
-    labels = np.asarray(dataset.labels)
-    return {k: pixel_accuracy(x, labels, dml.split_for(
-        dml.OneShotSpec("5.3", f"{k}", modality=modality, n_auxiliary=k, n_evaluation=27 - k), dataset))
-        for k in sizes}
-
-
-def pixel_validation(dataset, x: np.ndarray, modality: str, held_out=(8, 12, 16, 20), draws=range(6)) -> dict:
+def pixel_validation(dataset, settings: dml.RunSettings, modality: str, bank: dml.ImageBank,
+                     held_out=(8, 12, 16, 20), draws=range(6)) -> dict:
     """The same on the search's validation classes (actions 1-23 less n held out, its draws): mean and
     per draw, to set beside the search's and the epochs table's trained runs."""
     labels = np.asarray(dataset.labels)
-    split = dml.split_for(dataclasses.replace(dml.search_spec(), modality=modality), dataset)
+    spec = dataclasses.replace(dml.search_spec(), modality=modality)
+    split = dml.split_for(spec, dataset)
     out = {}
     for n in held_out:
-        accs = [pixel_accuracy(x, labels, protocols.carve_validation_classes(
-            split, labels, dataset.meta["subject"], dataset.meta["replication"], n, int(d))[1]) for d in draws]
+        accs = [round(100 * pixel_baseline(spec, dataset, settings, bank=bank, split=protocols.carve_validation_classes(
+            split, labels, dataset.meta["subject"], dataset.meta["replication"], n, int(d))[1]), 1) for d in draws]
         out[n] = {"mean": round(float(np.mean(accs)), 1), "per_draw": accs}
     return out
 
@@ -140,15 +135,16 @@ def main(argv=None) -> None:
                                            for i in range(len(groups["inertial"]))],
             "seconds": round(time.perf_counter() - t0, 1)}))
     if args.pixels:
-        columns = {"skeleton": ("skeleton", {}), "inertial per_sensor": ("inertial", {"inertial_scaling": "per_sensor"}),
-                   "inertial whole_image": ("inertial", {"inertial_scaling": "whole_image"}),
-                   **{f"fused {f}": ("fused", {"fused_scaling": f}) for f in FUSED_SCALINGS}}
-        for name, (modality, scaling) in columns.items():
-            x = column_pixels(utd, modality, args.size, **scaling)
+        columns = {"skeleton": ("Skl.", "skeleton", {}),
+                   "inertial per_sensor": ("Inertial", "inertial", {"inertial_scaling": "per_sensor"}),
+                   "inertial whole_image": ("Inertial", "inertial", {"inertial_scaling": "whole_image"}),
+                   **{f"fused {f}": ("Fused", "fused", {"fused_scaling": f}) for f in FUSED_SCALINGS}}
+        bank = dml.ImageBank(utd)
+        for name, (column, modality, scaling) in columns.items():
+            settings = pixel_settings(args.size, **scaling)
             print(json.dumps({"pixel_one_shot": name, "size": args.size,
-                              "table_5_3_by_auxiliary_classes": pixel_one_shot(utd, x, modality),
-                              "validation_by_held_out_classes": pixel_validation(utd, x, modality)}))
-
+                              "table_5_3_by_auxiliary_classes": pixel_one_shot(utd, settings, column, bank),
+                              "validation_by_held_out_classes": pixel_validation(utd, settings, modality, bank)}))
 
 if __name__ == "__main__":
     main()
