@@ -45,6 +45,8 @@ search_val_classes: 8          # auxiliary actions held out per draw (15 train)
 # ranked the two leaders in opposite orders on two machines while six tie them (Lite0 ImageNet 64 px
 # minus ResNet-18 32 px 20 ep: +0.6 +- 3.2 pp, scripts/probe_one_shot_recipe.py).
 search_draws: [0, 1, 2, 3, 4, 5]  # held-out draws (carve_validation_classes seeds)
+modality_search: true          # the fused-scaling and inertial size and scaling tables (below), with the
+                               # search's choice where `recipes` is set, else the fixed recipe
 modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial size and scaling tables' draws
 # The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
 # [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's

@@ -181,6 +181,7 @@ class OneShotDml(NotebookParams):
     recipes: list[dict[str, Any]]  # candidate CPU recipes (one_shot.Recipe fields); []: the fixed recipe
     search_val_classes: int  # auxiliary classes held out per search draw
     search_draws: list[int]  # held-out class draws of the search
+    modality_search: bool  # the fused-scaling and inertial size and scaling tables (with the search's choice where it runs)
     modality_search_draws: list[int]  # held-out class draws of the fused-scaling and inertial size and scaling tables
     fused_scaling: Literal["whole_image", "per_modality"]  # the fused column's images (representations.scaling)
     inertial_search_sizes: list[int]  # image sizes tried on inertial images after the search ([]: none)

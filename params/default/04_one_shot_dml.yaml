@@ -1,13 +1,13 @@
-# default (CPU, 2 cores, one thread, in five parts): the base (params/04_one_shot_dml.yaml) is this
-# profile; its header lists the deviations from the thesis. The two searches run once each (`search`:
-# recipe, fused scaling, inertial image size; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary
-# classes); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search,
-# 04.epochs, 04.transfer, 04.ntu) reruns one part. The two searches run side by side, then Table 5.3
-# with its class draws beside Tables 5.4-5.5 and the NTU-120 stand-in, each on one core.
+# default (CPU, 2 cores, one thread, in six parts): the base (params/04_one_shot_dml.yaml) is this
+# profile; its header lists the deviations from the thesis. The searches run once each (`search`: the
+# recipe; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary classes; `modality`: the fused scaling and the inertial images' size and scaling, with the recipe's
+# choice); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search, 04.modality,
+# 04.epochs, 04.transfer, 04.ntu) reruns one part; each fits in an hour on one core.
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: [], epochs_search_sizes: []}  # the recipe search, fused scaling, inertial sizes and scaling, 1 h 16 min
+  search: {tables: [], epochs_search_sizes: [], modality_search: false}  # the recipe search, 1 h 16 min with the next
+  # part's tables before they had a part of their own
   # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
@@ -20,6 +20,7 @@ parts:
     image_size: 32
     epochs: 10
     epochs_search_sizes: []
+    modality_search: false
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
     # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
     # scaled per sensor, 1 up to 7 and 3 at 11; fused 10, and 3 at 11), every other run the recipe's 10
@@ -27,6 +28,8 @@ parts:
       skeleton: {3: 1, 7: 1, 11: 10}
       inertial: {3: 1, 7: 1, 11: 3}
       fused: {3: 10, 7: 10, 11: 3}
+  # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
+  modality: {<<: *train, tables: [], modality_search: true}
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 12 min

@@ -414,6 +414,7 @@ def test_umap_figure_marks_references():
 
 
 TRAINING_PARTS = ("utd", "transfer", "ntu")  # the default's parts after the search
+CARRYING_PARTS = ("modality",) + TRAINING_PARTS  # the parts that train with the search's choice
 
 
 def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_chose(committed_table):
@@ -429,7 +430,7 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     searched = {r["name"]: dml.Recipe.from_params(r) for r in parts["search"]["recipes"]}
     assert set(searched) == {r["recipe"] for r in rows}
     recipe = searched[best["recipe"]]
-    for name in TRAINING_PARTS:
+    for name in CARRYING_PARTS:
         p = parts[name]
         assert p["recipes"] == [], name
         assert (p["trunk"], p["weights_path"]) == ((recipe.trunk, recipe.weights_path) if recipe.trunk
@@ -438,7 +439,7 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         assert all(p[k] == v for k, v in recipe.fields.items()), name
     # the fused column follows the committed fused-scaling measurement (highest validation accuracy)
     scaling = max(committed_table("5_fused_scaling"), key=lambda r: float(r["validation accuracy"]))["scaling"]
-    assert all(parts[name]["fused_scaling"] == scaling for name in ("search",) + TRAINING_PARTS)
+    assert all(parts[name]["fused_scaling"] == scaling for name in ("search",) + CARRYING_PARTS)
     # the inertial images follow the committed inertial-scaling measurement (best_inertial_scaling's rule:
     # the thesis's whole_image unless per_sensor leads by more than one paired SE), in every part
     per_draw = {r["scaling"]: [float(a) for a in r["per draw"].split(" / ")] for r in committed_table("5_inertial_scaling")}
@@ -449,9 +450,9 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     sizes = committed_table("5_inertial_image_size")
     sizes = sorted(sizes, key=lambda r: int(r["image size (px)"]))  # smallest first, as best_image_size
     size = sizes[one_standard_error_choice([[float(a) for a in r["per draw"].split(" / ")] for r in sizes])]["image size (px)"]
-    assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["search"]["inertial_search_sizes"])
+    assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["modality"]["inertial_search_sizes"])
     assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
-               for name in TRAINING_PARTS)
+               for name in CARRYING_PARTS)
     # the epochs by auxiliary-set size follow the committed epochs table (best_epochs' rule per modality and size)
     by: dict = {}
     for r in committed_table("5_epochs_by_size"):
@@ -466,8 +467,10 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
         rule.setdefault(m, {})[k] = order[one_standard_error_choice([runs[e] for e in order])]
     assert all(parts[name]["epochs_by_auxiliary"] == rule for name in TRAINING_PARTS), rule
     assert epochs["epochs"] == parts["utd"]["epochs"] and epochs["epochs_by_auxiliary"] == {}
-    # the training parts cover the profile's tables once; the search parts train none
+    # the training parts cover the profile's tables once; the search parts train none, and the
+    # modality tables run in their own part only
     whole = PR.load_params("04_one_shot_dml", "default")["tables"]
-    assert set(parts) == {"search", "epochs"} | set(TRAINING_PARTS)
-    assert parts["search"]["tables"] == parts["epochs"]["tables"] == []
+    assert set(parts) == {"search", "modality", "epochs"} | set(TRAINING_PARTS)
+    assert parts["search"]["tables"] == parts["modality"]["tables"] == parts["epochs"]["tables"] == []
+    assert [name for name, p in parts.items() if p["modality_search"]] == ["modality"]
     assert sorted(t for name in TRAINING_PARTS for t in parts[name]["tables"]) == sorted(whole)

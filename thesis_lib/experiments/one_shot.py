@@ -518,9 +518,16 @@ def lite_trunk(arch: str = "efficientnet_lite0", weights_path: str | None = "ima
 def trunk_from(name: str, weights_path: str | None = None):
     """``(trunk, weights_path, normalize)`` for a trunk name: ``efficientnet_lite0/1/2`` (the
     wheel's ImageNet weights where ``weights_path`` is ``"imagenet"``) or a torchvision model name
-    (``resnet18``; random init, or a local state dict)."""
+    (``resnet18``; random init, or a local state dict), or ``resnet18_small_input`` (its 32 px stem,
+    :mod:`thesis_lib.models.small_input_resnet`)."""
     if name.startswith("efficientnet_lite"):
         return lite_trunk(name, weights_path), None, False
+    if name == "resnet18_small_input":  # random init only: no such weights exist
+        if weights_path is not None:
+            raise ValueError("resnet18_small_input has no pretrained weights (weights_path must be null)")
+        from ..models.small_input_resnet import resnet18_small_input
+
+        return resnet18_small_input, None, True
     return name, weights_path, True
 
 

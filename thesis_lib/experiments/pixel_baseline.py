@@ -6,8 +6,10 @@ and scalings, resized and normalised by the training dataset), are flattened and
 embeddings; the one-shot rule and distance are the trained cells'
 (:func:`thesis_lib.metrics.one_shot.one_shot_evaluate`). Nothing is trained or chosen, so the number
 is read on the evaluation split itself without selecting anything on it. Where a trained cell lies
-below its baseline, training on the auxiliary classes has lost what the images already held
-(measured first with ``scripts/probe_fused_contrast.py --pixels``).
+below its baseline, the trained embedder separates the evaluation classes worse than their pixels do.
+On validation classes the randomly initialised embedder already does so before training, and a few
+auxiliary classes win back only part of it (``scripts/probe_fused_contrast.py --pixels`` and
+``scripts/probe_one_shot_recipe.py``, whose docstrings hold the numbers).
 """
 
 from __future__ import annotations
