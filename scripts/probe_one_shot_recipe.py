@@ -109,6 +109,12 @@ epochs: 0, schedule: none}" --val-classes N`` (batch-norm statistics recomputed,
 epochs tables, 40.0 / 48.6 / 58.1 / 70.4): the embedder loses 18-21 pp of what the pixels hold before it
 trains, and training wins it back only with 15 classes. At ``image_size`` 64 and 128 (N = 20) the untrained
 embedder scores 36.9 and 35.8: a larger input does not keep more.
+
+Measured at 2550564 plus ``trunk: resnet18_small_input`` (the 3x3 stride-1 stem without max-pool,
+``thesis_lib/models/small_input_resnet.py``), one thread, two jobs side by side, 20 held out, draws 0-5:
+untrained (epochs 0, schedule none) 32.8 +- 1.3 (32.6 / 33.2 / 31.1 / 35.1 / 32.2 / 33.0, 82 s), one epoch
+28.3 +- 2.9 (28.3 / 30.9 / 26.5 / 23.6 / 29.3 / 31.2, 101 s), against the standard stem's 37.4 and 40.0:
+keeping the 32 px image's resolution through the stages loses more of what the pixels hold, not less.
 """
 import argparse
 import dataclasses
