@@ -6,8 +6,8 @@
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: [], epochs_search_sizes: [], modality_search: false}  # the recipe search, 1 h 16 min with the next
-  # part's tables before they had a part of their own
+  search: {tables: [], epochs_search_sizes: [], modality_search: false}  # the recipe search, 54 min (1 h 16 min with the next
+  # part's tables, before they had a part of their own)
   # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
@@ -29,7 +29,7 @@ parts:
       inertial: {3: 1, 7: 1, 11: 3}
       fused: {3: 10, 7: 10, 11: 3}
   # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
-  modality: {<<: *train, tables: [], modality_search: true}
+  modality: {<<: *train, tables: [], modality_search: true}  # 23 min
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 12 min
