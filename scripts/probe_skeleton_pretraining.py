@@ -35,7 +35,7 @@ images' own pixels:
 | 8 (15) | 67.0 | 46.3 | 60.8 | 70.4 (10 ep) | 70.0 (10 ep) |
 
 Pretraining on another real skeleton dataset keeps 4-15 pp more of what the pixels hold than random
-weights do, yet stays 8-11 pp below the pixels untrained, and training on UTD-MHAD's auxiliary classes
+weights do, yet stays 6-14 pp below the pixels untrained, and training on UTD-MHAD's auxiliary classes
 then ends where the random trunk ends (within 1 pp, or 3.7 below at 11 classes). Only with 3
 training classes would the untrained pretrained trunk beat the chosen recipe (44.7 against 40.0),
 still 10 pp under the pixels and 15 under the thesis's 59.4 for that row: not a way to the thesis's
