@@ -2,7 +2,8 @@
 # profile, which runs in six parts (params/default/04_one_shot_dml.yaml): the recipe search, the
 # modality tables (fused scaling, inertial size and scaling) and the epochs by auxiliary-set size once
 # each, then the UTD-MHAD tables and the NTU-120 stand-in tables with what they chose, written there
-# (trunk, image_size, epochs, epochs_by_auxiliary, fused_scaling, ...) so that no part repeats a search. Part times (one thread, two parts side by side) are in the README.
+# (trunk, image_size, epochs, epochs_by_auxiliary, fused_scaling, ...) so that no part repeats a search.
+# Part times (one thread, two parts side by side) are in the README.
 # Deviations from the thesis protocol (§5.5.1), for the CPU budget: the trunk, image size and
 # epochs are chosen by the recipe search below on held-out auxiliary actions (candidates:
 # ResNet-18 from random init, since no ImageNet resnet18 weights can be obtained offline, and the

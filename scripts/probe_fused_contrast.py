@@ -146,5 +146,6 @@ def main(argv=None) -> None:
                               "table_5_3_by_auxiliary_classes": pixel_one_shot(utd, settings, column, bank),
                               "validation_by_held_out_classes": pixel_validation(utd, settings, modality, bank)}))
 
+
 if __name__ == "__main__":
     main()

@@ -45,9 +45,8 @@ numbers, so notebook 04 does not use it.
 from __future__ import annotations
 
 import argparse
-import os
+import io
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -61,6 +60,7 @@ from thesis_lib.data import pku_mmd  # noqa: E402
 from thesis_lib.data.one_shot import OneShotSplit  # noqa: E402
 from thesis_lib.data.sample import SKELETON_AXES, Sample  # noqa: E402
 from thesis_lib.experiments import one_shot as dml  # noqa: E402
+from thesis_lib.outputs import atomic_write_bytes  # noqa: E402
 from thesis_lib.progress import steps  # noqa: E402
 from thesis_lib.representations import render  # noqa: E402
 from thesis_lib.training.metric_learning import MetricLearningConfig, build_embedder, fit_and_evaluate  # noqa: E402
@@ -77,10 +77,10 @@ MIN_FRAMES = 8
 
 
 def instances(root: Path, size: int):
-    """(images, labels 1-based, names) of every labelled instance outside UTD_OVERLAP, person 1 only."""
+    """(images, labels 1-based) of every labelled instance outside UTD_OVERLAP, person 1 only."""
     folder = root / "PKU_Skeleton_Renew"
     paths = sorted(p for p in folder.iterdir() if p.name.endswith((".txt", ".txt.xz")))
-    images, labels, names = [], [], []
+    images, labels = [], []
     for path in steps(paths, "PKU-MMD videos", label=lambda p: p.name):
         stem = path.name.split(".", 1)[0]
         skeleton = pku_mmd.read_skeleton(path)
@@ -96,8 +96,7 @@ def instances(root: Path, size: int):
                             rate_hz=pku_mmd.RATE_HZ, label=int(label), source=f"{path}#{k}")
             images.append(render("dense", sample, **dml.render_params("dense", size)))
             labels.append(int(label) + 1)
-            names.append(f"{stem}#{k}")
-    return images, np.asarray(labels), names
+    return images, np.asarray(labels)
 
 
 def held_out_split(labels: np.ndarray, n_held_out: int) -> OneShotSplit:
@@ -127,7 +126,7 @@ def main() -> int:
     torch.set_num_threads(args.threads)
     root = dataset_dir("pku_mmd", None)
     t0 = time.perf_counter()
-    images, labels, _ = instances(root, args.size)
+    images, labels = instances(root, args.size)
     kept = sorted(set(labels.tolist()))
     print(f"{len(images)} instances of {len(kept)} PKU-MMD classes (left out: {UTD_OVERLAP}), "
           f"rendered in {time.perf_counter() - t0:.0f} s")
@@ -144,11 +143,9 @@ def main() -> int:
           f"(chance {100 / args.held_out:.1f})")
     state = {k: v.detach().clone() for k, v in model.trunk.state_dict().items()}
     state["fc.weight"], state["fc.bias"] = torch.zeros(1000, 512), torch.zeros(1000)  # unused: stripped on load
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=args.out.parent, suffix=".tmp")
-    os.close(fd)
-    torch.save(state, tmp)
-    os.replace(tmp, args.out)  # atomic: a killed run leaves no half-written weights
+    buffer = io.BytesIO()
+    torch.save(state, buffer)
+    atomic_write_bytes(args.out, buffer.getvalue())  # a killed run leaves no half-written weights
     print(f"wrote {args.out}")
     return 0
 

@@ -1,7 +1,7 @@
 # default (CPU, 2 cores, one thread, in six parts): the base (params/04_one_shot_dml.yaml) is this
 # profile; its header lists the deviations from the thesis. The searches run once each (`search`: the
-# recipe; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary classes; `modality`: the fused scaling and the inertial images' size and scaling, with the recipe's
-# choice); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search, 04.modality,
+# recipe; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary classes; `modality`: the fused scaling
+# and the inertial images' size and scaling, with the recipe's choice); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search, 04.modality,
 # 04.epochs, 04.transfer, 04.ntu) reruns one part; each fits in an hour on one core.
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job

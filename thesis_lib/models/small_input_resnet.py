@@ -6,8 +6,9 @@ as 1 x 1. He et al. (2016, Sec. 4.2) use a 3x3 stride-1 first convolution and no
 CIFAR's 32 px images; :func:`resnet18_small_input` is torchvision's ResNet-18 with that stem, the
 residual stages unchanged (same parameters bar the stem's kernel, 16x the stem's output positions).
 
-Notebook 04 measured it as a trunk candidate (``trunk: resnet18_small_input``); the thesis's
-ResNet-18 at 224 px needs no such change.
+Measured as a Chapter-5 trunk candidate with ``scripts/probe_one_shot_recipe.py`` (``trunk:
+resnet18_small_input``): it keeps less of what the images' pixels hold than torchvision's stem, so
+notebook 04 does not use it (README). The thesis's ResNet-18 at 224 px needs no such change.
 """
 
 from __future__ import annotations
