@@ -154,7 +154,8 @@ unchanged images repeated the 64 px folds above to the digit, 86.9 / 82.4 / 73.1
   ~820-1,160 s per fold) 91.6 / 88.0 / 82.4 / 80.6, mean 85.7 +- 4.4, against 91.6 / 89.8 / 86.1 / 82.4
   (paired 0.0 / -1.8 / -3.7 / -1.8, -1.8 +- 0.8 SE): the gain at 64 px does not carry to 128 px.
 So neither the signal reduction nor centering explains the sparse skeleton row's gap (4.3 pp on the
-test split, 3 seeds), after the schedule, the trunk and the resolution; its cause is still open.
+test split, 3 seeds), after the schedule, the trunk and the resolution; beyond the thesis's checkpoint
+selection on the test subjects (+1.7 of it: ``scripts/probe_signal_selection.py``), its cause is still open.
 Sensor scaling (``--per-sensor``), ``--row "Ours (Dense, Inertial)" --image-size 128 --subjects 1`` and
 ``7``, at aaf0708, two jobs side by side, ~680-730 s per fold: under the thesis's whole-image scaling the
 accelerometer (std ~0.6 g) shares the colour range with the gyroscope (std ~100-140 deg/s), so its
@@ -166,6 +167,13 @@ held-out subject 3 (beside CI, against the 128 px fold above) 86.1 against 79.6 
 75.2, paired +7.0 +- 2.1 SE, ahead on every fold. Still to be confirmed on the test split, where it
 needs an inertial scaling parameter in notebook 02 (a rerun of its parts); the inertial images of
 Chapter 5 share the same scaling (``scripts/probe_one_shot_recipe.py --per-sensor``).
+Batch-norm recalibration (``--running-bn-too``: the same training scored with and without it),
+``--row "Ours (Sparse, Skeleton)" --image-size 128 --subjects 1 3`` and ``5 7``, at 439a029, two jobs
+side by side, ~640-750 s per fold: recalibrated 91.6 / 89.8 / 86.1 / 82.4 (the folds above to the
+digit), with the running statistics 86.9 / 87.0 / 83.3 / 84.3: paired -4.7 / -2.8 / -2.8 / +1.9,
+-2.1 +- 1.4 SE, behind on three of four folds. The test split had pointed the other way (+0.9 without
+recalibration, ``scripts/probe_signal_selection.py``); the held-out subjects decide, and the
+recalibration stays.
 Every sparse row and dense inertial favour 128 px, so notebook 02's search should choose the image
 size per representation, at 3x the training time of the rows that take it. Until it does, the default's
 parts carry the measured sizes: sparse skeleton and dense inertial at 128 px (regenerated at 709eb90:
@@ -175,12 +183,14 @@ on the test split sparse skeleton 82.6 -> 89.1 and + AIS 84.9 -> 89.2 +- 0.9, de
 72.6 -> 74.4 and + AIS 75.3 +- 1.1 -> 79.8 +- 1.9).
 """
 import argparse
+import copy
 import dataclasses
 import inspect
 import json
 import tempfile
 import time
 
+import lightning as L
 import numpy as np
 import torch
 
@@ -216,6 +226,9 @@ ap.add_argument("--per-sensor", action="store_true",
                 help="inertial rows: map the accelerometer (channels 0-2, g) and the gyroscope (3-5, deg/s) "
                      "each to [0, 1] before rendering, as fused_scaling=per_modality does for the fused rows "
                      "(the whole-image scaling leaves the accelerometer under 1 %% of the range)")
+ap.add_argument("--running-bn-too", action="store_true",
+                help="also score each fold's final network with its running batch-norm statistics, as "
+                     "recalibrate_bn=false would, from the same training (a paired comparison)")
 ap.add_argument("--ais", action="append", default=[], metavar="FIELD=VALUE",
                 help="override one AIS parameter of an AIS row (e.g. p=0.25, max_rotation=0, perspective=0); "
                      "repeatable: an augmentation ablation")
@@ -269,6 +282,28 @@ if args.per_sensor:
         raise SystemExit(f"--per-sensor needs an inertial row; {args.row!r} draws {spec.modality}")
     samples = [per_sensor(s) for s in samples]
     cache_id += "/per_sensor"  # other samples: a cache entry of their own
+running_bn: list[float] = []  # --running-bn-too: per fit, the held-out accuracy (%) without recalibration
+
+
+class FinalRunningBN(L.Callback):
+    """The final network's held-out accuracy with the running statistics, before fit_and_test recalibrates."""
+
+    def on_train_epoch_end(self, trainer, pl_module):
+        if trainer.current_epoch != trainer.max_epochs - 1:
+            return
+        states = torch.get_rng_state(), np.random.get_state()  # the loader's draw is not the training's
+        net, hits, total = copy.deepcopy(pl_module.net).eval(), 0, 0
+        with torch.no_grad():
+            for x, y, _ in trainer.datamodule.test_dataloader():  # here the held-out training subject
+                hits, total = hits + int((net(x).argmax(1) == y).sum()), total + len(y)
+        running_bn.append(100.0 * hits / total)
+        torch.set_rng_state(states[0])
+        np.random.set_state(states[1])
+
+
+if args.running_bn_too:
+    library_fit = si.fit_and_test
+    si.fit_and_test = lambda dm, config, **kw: library_fit(dm, config, **kw, callbacks=[FinalRunningBN()])
 folds = subject_folds(utd, args.folds)  # each training subject held out once, as Chapter 4's probe
 if args.subjects:
     folds = [(fit, val) for fit, val in folds if int(np.unique(utd.groups[val])[0]) in args.subjects]
@@ -299,7 +334,9 @@ with tempfile.TemporaryDirectory() as logs:
                              augment=augment, class_names=utd.class_names)
             scores.append(100 * res.metrics_mean["accuracy"])
             print(json.dumps({**tag, "held_out_subject": s, "fit": len(fit), "val": len(val),
-                              "val_accuracy": round(scores[-1], 1), "seconds": round(time.perf_counter() - t0)}),
+                              "val_accuracy": round(scores[-1], 1),
+                              **({"val_accuracy_running_bn": round(running_bn[-1], 1)} if args.running_bn_too else {}),
+                              "seconds": round(time.perf_counter() - t0)}),
                   flush=True)
         print(json.dumps({**tag, "row": args.row, "folds": len(scores),
                           "mean": round(float(np.mean(scores)), 1), "std": round(float(np.std(scores)), 1),
