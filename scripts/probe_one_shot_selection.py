@@ -74,7 +74,6 @@ the thigh actions 22-23 (table ``5_inertial_scaling``).
 import argparse
 import copy
 import json
-import random
 import time
 
 import lightning as L
@@ -85,6 +84,8 @@ from thesis_lib.data import registry
 from thesis_lib.experiments import one_shot as dml
 from thesis_lib.params import load_parts
 from thesis_lib.training.metric_learning import MetricLearningConfig, build_embedder, evaluate_split, fit_and_evaluate
+
+from _diagnostics import preserved_random_state
 
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -113,17 +114,14 @@ class EveryEpochEvaluation(L.Callback):
     def on_train_epoch_end(self, trainer, pl_module):
         from torch.optim.swa_utils import update_bn
 
-        states = torch.get_rng_state(), np.random.get_state(), random.getstate()
-        model = copy.deepcopy(pl_module.model)
-        if self.config.recalibrate_bn:  # as the final evaluation of fit_and_evaluate
-            update_bn(trainer.datamodule.train_eval_dataloader(), model, device=pl_module.device)
-        res = evaluate_split(model, self.images, self.labels, self.split, batch_size=max(self.config.batch_size, 64),
-                             image_size=self.config.image_size, normalize=self.config.normalize,
-                             normalize_embeddings=self.config.normalize_embeddings)
-        self.curve.append(float(res.accuracy))
-        torch.set_rng_state(states[0])
-        np.random.set_state(states[1])
-        random.setstate(states[2])
+        with preserved_random_state():
+            model = copy.deepcopy(pl_module.model)
+            if self.config.recalibrate_bn:  # as the final evaluation of fit_and_evaluate
+                update_bn(trainer.datamodule.train_eval_dataloader(), model, device=pl_module.device)
+            res = evaluate_split(model, self.images, self.labels, self.split, batch_size=max(self.config.batch_size, 64),
+                                 image_size=self.config.image_size, normalize=self.config.normalize,
+                                 normalize_embeddings=self.config.normalize_embeddings)
+            self.curve.append(float(res.accuracy))
 
 
 p = load_parts("04_one_shot_dml", "default")[args.part]

@@ -205,6 +205,8 @@ from thesis_lib.representations.cache import RepresentationCache
 from thesis_lib.representations.cli import parse_params
 from thesis_lib.representations.sensor_scaling import per_sensor
 
+from _diagnostics import loader_accuracy, preserved_random_state
+
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("recipes", nargs="+", help="recipe names from the base parameters' `recipes`")
 ap.add_argument("--folds", type=int, default=None, help="held-out training subjects (default: all)")
@@ -291,14 +293,9 @@ class FinalRunningBN(L.Callback):
     def on_train_epoch_end(self, trainer, pl_module):
         if trainer.current_epoch != trainer.max_epochs - 1:
             return
-        states = torch.get_rng_state(), np.random.get_state()  # the loader's draw is not the training's
-        net, hits, total = copy.deepcopy(pl_module.net).eval(), 0, 0
-        with torch.no_grad():
-            for x, y, _ in trainer.datamodule.test_dataloader():  # here the held-out training subject
-                hits, total = hits + int((net(x).argmax(1) == y).sum()), total + len(y)
-        running_bn.append(100.0 * hits / total)
-        torch.set_rng_state(states[0])
-        np.random.set_state(states[1])
+        with preserved_random_state():  # the loader's draw is not the training's
+            # the test split is here the held-out training subject
+            running_bn.append(loader_accuracy(copy.deepcopy(pl_module.net), trainer.datamodule.test_dataloader()))
 
 
 if args.running_bn_too:

@@ -1,7 +1,7 @@
 """Chapter 3 diagnostic: what choosing the checkpoint on the test subjects would add to Table 3.4.
 
 The thesis trains "for a minimum of 150 epochs" with "an early stopping policy based on the accuracy"
-and "model checkpoints ... for an increased validation accuracy" (§3.4.1), and its UTD-MHAD protocol
+and "model checkpoints ... for an increased validation accuracy" (§3.3.7), and its UTD-MHAD protocol
 uses "half of the subjects ... for training, while the other half is used for validation" (§3.4.2):
 the validation set that picks the checkpoint is the test half, so a Table 3.4 cell of the thesis is
 the best epoch on the test subjects. Notebook 02 never does that (final epoch, one test after
@@ -12,8 +12,8 @@ statistics the thesis's checkpoint would hold; the random state saved and restor
 training is the cell's own), and prints per run the final-epoch accuracy, the best over epochs, its
 epoch and the curve, one JSON line each. It also tests the final network recalibrated with
 stochastic depth and dropout switched off (``final_recalibrated_without_drop``): the library's
-recalibration runs the network in training mode, where both draw. The best-over-epochs number is the thesis's protocol,
-reported as a diagnostic of the gap and never as a table cell.
+recalibration runs the network in training mode, where both draw. The best-over-epochs number is
+the thesis's protocol, reported as a diagnostic of the gap and never as a table cell.
 
     python scripts/probe_signal_selection.py --part sparse-skeleton --seeds 0 1 2
     python scripts/probe_signal_selection.py --part dense-inertial --rows "Ours (Dense, Inertial)" --seeds 0 1 2
@@ -43,7 +43,6 @@ docstring), so the recalibration stays.
 import argparse
 import copy
 import json
-import random
 import tempfile
 import time
 from pathlib import Path
@@ -57,6 +56,8 @@ from thesis_lib.data import registry
 from thesis_lib.experiments import signal_images as si
 from thesis_lib.params import load_parts
 
+from _diagnostics import loader_accuracy, preserved_random_state
+
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--part", default="sparse-skeleton", help="the notebook 02 part whose parameters train")
 ap.add_argument("--rows", nargs="+", default=None, help="Table 3.4 rows (default: the part's)")
@@ -65,16 +66,6 @@ ap.add_argument("--epochs", type=int, default=None, help="epochs instead of the 
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
-
-
-def accuracy(net, loader) -> float:
-    net.eval()
-    hits = total = 0
-    with torch.no_grad():
-        for x, y, _ in loader:
-            hits += int((net(x).argmax(1) == y).sum())
-            total += len(y)
-    return 100.0 * hits / total
 
 
 class EveryEpochTest(L.Callback):
@@ -89,28 +80,27 @@ class EveryEpochTest(L.Callback):
     def on_train_epoch_end(self, trainer, pl_module):
         from torch.optim.swa_utils import update_bn
 
-        states = torch.get_rng_state(), np.random.get_state(), random.getstate()
         dm = trainer.datamodule
-        net = copy.deepcopy(pl_module.net)
-        if self.recalibrate_bn:
-            # as fit_and_test's final test, first, from the same random state: the recalibration runs in
-            # training mode, where EfficientNet's drop-connect draws, so its statistics follow that state
-            update_bn(dm.train_eval_dataloader(), net, device=pl_module.device)
-        self.recalibrated.append(accuracy(net, dm.test_dataloader()))
-        self.running.append(accuracy(copy.deepcopy(pl_module.net), dm.test_dataloader()))  # a checkpoint's statistics
-        if self.recalibrate_bn and trainer.current_epoch == trainer.max_epochs - 1:
-            # the final network recalibrated with stochastic depth and dropout off, so that batch norm
-            # sees the inputs it meets in evaluation (in training mode the dropped rows and the
-            # survivors' 1 / (1 - p) shift the statistics)
+        with preserved_random_state():
             net = copy.deepcopy(pl_module.net)
-            for m in net.modules():
-                if isinstance(m, (StochasticDepth, torch.nn.Dropout)):
-                    m.p = 0.0
-            update_bn(dm.train_eval_dataloader(), net, device=pl_module.device)
-            self.without_drop = accuracy(net, dm.test_dataloader())
-        torch.set_rng_state(states[0])
-        np.random.set_state(states[1])
-        random.setstate(states[2])
+            if self.recalibrate_bn:
+                # as fit_and_test's final test, first, from the epoch's random state: the recalibration runs
+                # in training mode, where EfficientNet's drop-connect draws, so its statistics follow that state
+                update_bn(dm.train_eval_dataloader(), net, device=pl_module.device)
+            self.recalibrated.append(loader_accuracy(net, dm.test_dataloader()))
+            # a checkpoint's statistics (without recalibration, the network just tested)
+            self.running.append(loader_accuracy(copy.deepcopy(pl_module.net), dm.test_dataloader())
+                                if self.recalibrate_bn else self.recalibrated[-1])
+            if self.recalibrate_bn and trainer.current_epoch == trainer.max_epochs - 1:
+                # the final network recalibrated with stochastic depth and dropout off, so that batch norm
+                # sees the inputs it meets in evaluation (in training mode the dropped rows and the
+                # survivors' 1 / (1 - p) shift the statistics)
+                net = copy.deepcopy(pl_module.net)
+                for m in net.modules():
+                    if isinstance(m, (StochasticDepth, torch.nn.Dropout)):
+                        m.p = 0.0
+                update_bn(dm.train_eval_dataloader(), net, device=pl_module.device)
+                self.without_drop = loader_accuracy(net, dm.test_dataloader())
 
 
 p = load_parts("02_cnn_action_recognition", "default")[args.part]
