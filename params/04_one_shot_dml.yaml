@@ -52,17 +52,17 @@ modality_search_draws: [0, 1, 2]  # the fused-scaling and inertial size and scal
 # The fused column (Tables 5.3, 5.5): S_fused of the inertial and skeleton parts, each first mapped to
 # [0, 1] over all of its values (`per_modality`, as Chapter 3's default rows) instead of the thesis's
 # scaling over the whole image, which leaves the skeleton ~1 % of the colour range next to the IMU's
-# g and deg/s. Chosen on the search's validation classes (table 5_fused_scaling of the search part;
+# g and deg/s. Chosen on the search's validation classes (table 5_fused_scaling of part `modality`;
 # a test checks the choice against it).
 fused_scaling: per_modality    # thesis: whole_image
 # Inertial images (Tables 5.3-5.5's inertial training runs): the search's recipe at each size below on
-# inertial images of its validation classes (table 5_inertial_image_size of the search part). The IMU
+# inertial images of its validation classes (table 5_inertial_image_size of part `modality`). The IMU
 # samples at 50 Hz, ~3x the skeleton's frames, so 32 px columns drop most of its time detail: measured
 # (scripts/probe_one_shot_recipe.py, one thread) ResNet-18 random 20 ep 32 px 53.5 +- 11.1 %
 # (65.6 / 50.8 / 44.0 per draw), 64 px 60.7 +- 5.3 (66.8 / 57.7 / 57.7); Lite0 ImageNet 64 px 54.6 +- 9.4.
-inertial_search_sizes: [32, 64]  # the sizes tried (part `search`); []: none
+inertial_search_sizes: [32, 64]  # the sizes tried (part `modality`); []: none
 modality_image_size: {inertial: 64}  # the sizes' winner (a test checks it); others train at image_size
-# Inertial images' value scaling (table 5_inertial_scaling of the search part, at the size above): the
+# Inertial images' value scaling (table 5_inertial_scaling of part `modality`, at the size above): the
 # thesis scales the image as a whole, where the gyroscope's deg/s leave the accelerometer's g a flat colour;
 # per_sensor maps each sensor to [0, 1] first. Each draw holds out the thigh-IMU auxiliary actions 22 and 23
 # beside six wrist ones, as every Table 5.3/5.4 evaluation set holds thigh actions; whole_image stays unless
