@@ -10,7 +10,8 @@ PYTEST_ARGS ?=
 
 help:
 	@echo "make reproduce   regenerate every result of the default profile into results/default/"
-	@echo "                 (executed notebooks + HTML copies, tables, figures, REPORT.md; unchanged ones skipped)"
+	@echo "                 (executed notebooks + HTML copies, tables, figures, REPORT.md; unchanged ones skipped;"
+	@echo "                 JOBS=2 parts at once, THREADS=1 torch thread each, as the committed results ran)"
 	@echo "make test        run the test suite (uses real data under \$$THESIS_DATA_ROOT or ../shared/data)"
 	@echo "make smoke       regenerate the smoke profile (what CI runs) into results/smoke/"
 	@echo "make thesis      the thesis protocol on the real datasets (GPU machine); fails at once if data is missing"
@@ -29,11 +30,13 @@ install: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest $(PYTEST_ARGS)
 
-# Notebook 03 has no `threads` parameter yet and its committed results ran on one torch thread:
-# run it that way (the thread count changes its digits), then the rest (03 is current by then).
+# The committed default results ran two parts side by side, one torch thread each (notebook 03 has
+# no `threads` parameter, and the thread count changes its digits): JOBS parts at once, THREADS
+# threads each. On a larger machine, e.g. make reproduce JOBS=8 (THREADS=1 keeps the digits).
+JOBS    ?= 2
+THREADS ?= 1
 reproduce: $(STAMP)
-	OMP_NUM_THREADS=1 $(PY) -m thesis_lib regenerate --profile default --only 03
-	$(PY) -m thesis_lib regenerate --profile default
+	OMP_NUM_THREADS=$(THREADS) $(PY) -m thesis_lib regenerate --profile default --jobs $(JOBS)
 
 smoke: $(STAMP)
 	$(PY) -m thesis_lib regenerate --profile smoke

@@ -132,6 +132,75 @@ def test_runner_names_the_failing_notebook_and_cell(tmp_path):
     assert "boom in the data" in (tmp_path / "r" / "smoke" / "notebooks" / "02_bad.FAILED.html").read_text()
 
 
+AT_ONCE = """
+import os, time
+from pathlib import Path
+from thesis_lib.experiments.base import Cell
+from thesis_lib.outputs import Outputs
+flags = Path(results_base) / "flags"
+flags.mkdir(parents=True, exist_ok=True)
+(flags / f"{part}.threads").write_text(os.environ.get("OMP_NUM_THREADS", "unset"))
+if part == "c":
+    raise ValueError("boom in part c")
+(flags / f"{part}.started").touch()
+# a and b each wait for the other to start (one at a time, this would time out), and for c to have failed
+waits = [flags / ("b.started" if part == "a" else "a.started"),
+         Path(results_base) / profile / "notebooks" / "01_parted.c.FAILED.html"] if part in "ab" else []
+t0 = time.monotonic()
+while not all(w.exists() for w in waits):
+    assert time.monotonic() - t0 < 60, "the other parts never ran alongside"
+    time.sleep(0.1)
+time.sleep(2 if waits else 0)  # the runner has heard of c's failure before a slot frees
+out = Outputs("01_parted." + part, profile, base=results_base)
+out.cells([Cell("3.4", "Ours (Sparse, Skeleton)" if part == "a" else "Ours (Dense, Skeleton)", "Accuracy", 50.0,
+                "result", "%", "synthetic")])
+"""
+
+
+@pytest.mark.slow
+def test_jobs_at_once_run_side_by_side_with_their_threads_and_a_failure_stops_new_ones(tmp_path, monkeypatch, capsys):
+    nbdir = tmp_path / "nbs"
+    nbdir.mkdir()
+    nb = nbdir / "01_parted.ipynb"
+    _notebook(nb, AT_ONCE)
+    book = nbformat.read(str(nb), as_version=4)
+    book.cells[1].source += "\npart = None"
+    nbformat.write(book, str(nb))
+    base = tmp_path / "results"
+    root = base / "smoke"
+    parts = ("a", "b", "c", "d")
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
+        rg._make_job(nb, profile, root, p, {"part": p}) for p in parts])
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    monkeypatch.setattr(os, "cpu_count", lambda: 6)
+    # the longest by their last run start first: d (the shortest) waits, c fails, so d never starts
+    for p, seconds in zip(parts, (40, 50, 30, 20)):
+        rg.write_record(rg._make_job(nb, "smoke", root, p, {"part": p}), None, seconds)
+    with pytest.raises(rg.NotebookFailed, match=r"01_parted.ipynb \(part c\): cell \d+ raised ValueError: boom in "
+                                                r"part c; 1 not started"):
+        rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, force=True, workers=3)
+    out = capsys.readouterr().out
+    assert "3 jobs at once, OMP_NUM_THREADS=2 in each" in out  # cores // workers
+    assert out.index("01_parted.b (profile") < out.index("01_parted.a (profile") < out.index("01_parted.c (profile")
+    for p in ("a", "b"):
+        assert (base / "flags" / f"{p}.threads").read_text() == "2"
+        assert json.loads((root / ".state" / f"01_parted.{p}.json").read_text())["fingerprint"]
+        assert json.loads((root / "records" / f"01_parted.{p}.json").read_text())["inputs"]
+    assert not json.loads((root / ".state" / "01_parted.c.json").read_text())["fingerprint"]  # rerun next time
+    assert not (base / "flags" / "d.threads").exists()
+    assert "[4/4] 01_parted.d" not in out
+    # the caller's thread count is kept; the rest runs, and the report has both parts' cells
+    monkeypatch.setenv("OMP_NUM_THREADS", "1")
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
+        rg._make_job(nb, profile, root, p, {"part": p}) for p in ("a", "b")])
+    shutil.rmtree(base / "flags")  # (c's FAILED.html, which a and b wait for, is still there)
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, force=True, workers=3)
+    assert "2 jobs at once, OMP_NUM_THREADS=1 in each" in capsys.readouterr().out  # no more workers than jobs
+    assert (base / "flags" / "a.threads").read_text() == "1"
+    report = (root / "REPORT.md").read_text()
+    assert "Ours (Sparse, Skeleton)" in report and "Ours (Dense, Skeleton)" in report
+
+
 def test_only_selects_by_name_or_number(tmp_path):
     for name in ("00_a", "01_b"):
         _notebook(tmp_path / f"{name}.ipynb", "pass")
@@ -148,7 +217,8 @@ def test_help_explains_profiles_skipping_html_and_the_data_check(capsys):
         main(["regenerate", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     for words in ("smoke CI", "thesis the thesis protocol", "require_real", "before any notebook runs",
-                  "skipped when", "SHA256SUMS", "--force", "NN_name.html", "interrupted run is always rerun"):
+                  "skipped when", "SHA256SUMS", "--force", "NN_name.html", "interrupted run is always rerun",
+                  "--jobs N runs up to N parts side by side", "else cores // N"):
         assert words in text, words
 
 

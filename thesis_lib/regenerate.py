@@ -38,6 +38,10 @@ and each part is a job of its own, ``NN_name.<part>``: its executed notebook
 (``notebooks/NN_name.<part>.ipynb``), manifest, regenerated cells and record, so one part is
 skipped, rerun (``--only NN.<part>``) or timed without the others.
 
+At once. ``--jobs N`` (``workers``) runs up to N jobs side by side, each in a worker process of
+its own (:func:`_run_at_once`), with ``OMP_NUM_THREADS`` threads per kernel; the jobs are
+independent, so the results are those of a run one at a time with that thread count.
+
 Staged chapters. ``notebooks/staged/NN_*.ipynb`` are chapters whose code and smoke run are in
 place but whose default-profile results are not committed yet; ``--staged`` includes them, so
 ``make reproduce`` regenerates exactly what ``results/default`` holds.
@@ -59,7 +63,7 @@ import os
 import sys
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import params as P
@@ -361,11 +365,13 @@ def _kernel_environment(log: Path):
 
 
 class _Tail(threading.Thread):
-    """Print each complete line appended to ``path`` (the notebook's progress lines) while it runs."""
+    """Print each complete line appended to ``path`` (the notebook's progress lines) while it runs,
+    after ``prefix`` (the job's name where several run at once)."""
 
-    def __init__(self, path: Path, stream=None):
+    def __init__(self, path: Path, stream=None, prefix: str = ""):
         super().__init__(daemon=True)
         self.path, self.stream, self.done, self.pos = path, stream or sys.stdout, threading.Event(), 0
+        self.prefix = prefix
 
     def run(self) -> None:
         while not self.done.wait(0.2):
@@ -383,7 +389,7 @@ class _Tail(threading.Thread):
         if end:
             self.pos += end
             for line in data[:end].decode(errors="replace").splitlines():
-                print(f"    {line}", file=self.stream, flush=True)
+                print(f"    {self.prefix}{line}", file=self.stream, flush=True)
 
     def stop(self) -> None:
         self.done.set()
@@ -408,9 +414,11 @@ def _relative(path: Path | str | None, start: Path) -> str | None:
     return os.path.relpath(Path(path).resolve(), Path(start).resolve())
 
 
-def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool, part: str | None = None) -> Path:
+def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: bool, part: str | None = None,
+            prefix: str = "") -> Path:
     """Run ``nb`` with ``params`` into ``results/<profile>/notebooks/<name>.ipynb`` (``name``: the
-    notebook's stem, or ``NN_name.<part>``; a failure: ``<name>.FAILED.ipynb``)."""
+    notebook's stem, or ``NN_name.<part>``; a failure: ``<name>.FAILED.ipynb``). The notebook's
+    progress lines are printed after ``prefix``."""
     import papermill as pm
 
     name = part_name(nb, part)
@@ -422,7 +430,7 @@ def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: b
     log = root / ".state" / f"{name}.progress.log"
     log.parent.mkdir(parents=True, exist_ok=True)
     log.write_bytes(b"")
-    tail = _Tail(log)
+    tail = _Tail(log, prefix=prefix)
     tail.start()
     try:
         with _kernel_environment(log):
@@ -455,15 +463,20 @@ def execute(nb: Path, profile: str, base: Path | None, params: dict, progress: b
 
 def regenerate(profile: str, only: list[str] | None = None, base: str | Path | None = None,
                data_root: str | None = None, force: bool = False, progress: bool = True,
-               notebook_dir: Path = NOTEBOOK_DIR, staged: bool = False) -> Path:
+               notebook_dir: Path = NOTEBOOK_DIR, staged: bool = False, workers: int = 1,
+               threads: int | None = None) -> Path:
     """Run the notebooks of ``profile`` and write the comparison report; returns REPORT.md's path.
 
+    ``workers`` > 1 runs up to that many jobs at once (:func:`_run_at_once`), each kernel with
+    ``threads`` CPU threads (default: the caller's ``OMP_NUM_THREADS``, else cores // workers).
     Raises :class:`thesis_lib.params.ParamsError` (a bad parameters file) or :class:`DataMissing`
     before any notebook runs, :class:`NotebookFailed` when a cell raises.
     """
     from .thesis.compare import compare
 
     check_profile(profile)
+    if workers < 1:
+        raise ValueError(f"workers must be at least 1, not {workers}")
     base = Path(base).resolve() if base else None
     root = results_dir(profile, base)
     if data_root is not None and not Path(data_root).expanduser().is_dir():
@@ -473,38 +486,129 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     # Decide everything first: which notebooks run, whether their data is there, how long it takes.
     plan = [force or job_status(job, profile, root, resolved).state != "current" for job in jobs]
     check_data([j for j, run in zip(jobs, plan) if run], resolved, data_root)
-    estimate = {j.name: j.last.get("seconds") or j.committed.get("seconds") for j, run in zip(jobs, plan) if run}
-    print(f"regenerate {profile}: {sum(plan)} of {len(jobs)} notebook(s) to run, data root {resolved}"
-          + _left(estimate, set()), flush=True)
-    t_start, n = time.perf_counter(), len(jobs)
-    finished: set[str] = set()
-    for i, (job, run) in enumerate(zip(jobs, plan), 1):
-        name = job.name
-        if not run:
-            print(f"[{i}/{n}] {name}: unchanged since its last run, skipped", flush=True)
-            continue
-        last = estimate[name]
-        print(f"[{i}/{n}] {name} (profile {profile}) ..."
-              + (f" last run took {duration(last)}" if last else " first run"), flush=True)
-        # No record while it runs: a kill now must not leave the previous run looking complete.
-        atomic_write_bytes(job.state, json.dumps({"fingerprint": None, "seconds": last}).encode())
-        # Paths go in relative to the kernel's working folder (the notebook's): the executed
-        # notebook is a record that moves between machines, so no absolute path of this one.
-        params = {**job.params, "profile": profile, "results_base": _relative(base, job.nb.parent),
-                  "data_root": _relative(resolved, job.nb.parent)}
-        t0 = time.perf_counter()
-        execute(job.nb, profile, base, params, progress, job.part)
-        seconds = round(time.perf_counter() - t0, 1)
-        finished.add(name)
-        digests = inputs(job, profile, root, resolved)
-        atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, profile, root, resolved),
-                                                  "seconds": seconds, "inputs": digests}).encode())
-        write_record(job, digests, seconds)
-        print(f"[{i}/{n}] {name}: done in {duration(seconds)}; elapsed {duration(time.perf_counter() - t_start)}"
-              + _left(estimate, finished), flush=True)
+    todo = [j for j, run in zip(jobs, plan) if run]
+    at_once = min(workers, len(todo)) or 1
+    run = _Run(profile, base, root, resolved, {j.name: i for i, j in enumerate(jobs, 1)},
+               {j.name: j.last.get("seconds") or j.committed.get("seconds") for j in todo}, at_once)
+    print(f"regenerate {profile}: {len(todo)} of {len(jobs)} notebook(s) to run, data root {resolved}"
+          + (f", {at_once} at once" if at_once > 1 else "") + run.left(), flush=True)
+    if at_once > 1:
+        for job in (j for j, runs in zip(jobs, plan) if not runs):
+            run.skipped(job)
+        _run_at_once(run, todo, threads)
+    else:
+        for job, runs in zip(jobs, plan):
+            if not runs:
+                run.skipped(job)
+                continue
+            run.started(job)
+            run.finished(job, _run_job(job, run, progress))
     report = compare(profile, base=base)
     print(f"report: {report}", flush=True)
     return report
+
+
+@dataclass
+class _Run:
+    """What every job of one :func:`regenerate` call shares, and its progress lines."""
+
+    profile: str
+    base: Path | None
+    root: Path
+    data_root: Path | None
+    index: dict[str, int]               # job name -> its place among all jobs, for "[i/n]"
+    estimate: dict[str, float | None]   # the jobs to run -> their last wall time
+    at_once: int = 1
+    done: set[str] = field(default_factory=set)
+    t_start: float = field(default_factory=time.perf_counter)
+
+    def tag(self, job: Job) -> str:
+        return f"[{self.index[job.name]}/{len(self.index)}] {job.name}"
+
+    def left(self) -> str:
+        return _left(self.estimate, self.done, self.at_once)
+
+    def skipped(self, job: Job) -> None:
+        print(f"{self.tag(job)}: unchanged since its last run, skipped", flush=True)
+
+    def started(self, job: Job) -> None:
+        last = self.estimate.get(job.name)
+        print(f"{self.tag(job)} (profile {self.profile}) ..."
+              + (f" last run took {duration(last)}" if last else " first run"), flush=True)
+
+    def finished(self, job: Job, seconds: float) -> None:
+        self.done.add(job.name)
+        print(f"{self.tag(job)}: done in {duration(seconds)}; elapsed {duration(time.perf_counter() - self.t_start)}"
+              + self.left(), flush=True)
+
+
+def _run_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
+    """Execute one job and write its records; returns its wall time in seconds."""
+    # No record while it runs: a kill now must not leave the previous run looking complete.
+    atomic_write_bytes(job.state, json.dumps({"fingerprint": None, "seconds": run.estimate.get(job.name)}).encode())
+    # Paths go in relative to the kernel's working folder (the notebook's): the executed
+    # notebook is a record that moves between machines, so no absolute path of this one.
+    params = {**job.params, "profile": run.profile, "results_base": _relative(run.base, job.nb.parent),
+              "data_root": _relative(run.data_root, job.nb.parent)}
+    t0 = time.perf_counter()
+    execute(job.nb, run.profile, run.base, params, progress, job.part, prefix=prefix)
+    seconds = round(time.perf_counter() - t0, 1)
+    digests = inputs(job, run.profile, run.root, run.data_root)
+    atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, run.profile, run.root, run.data_root),
+                                              "seconds": seconds, "inputs": digests}).encode())
+    write_record(job, digests, seconds)
+    return seconds
+
+
+#: The variable that sets a kernel's CPU threads: torch's intra-op pool and OpenBLAS read it.
+THREADS_ENV = "OMP_NUM_THREADS"
+
+
+def _worker_threads(threads: int) -> None:
+    """A worker process's environment, which the kernels it starts inherit."""
+    os.environ[THREADS_ENV] = str(threads)
+
+
+def _run_at_once(run: _Run, todo: list[Job], threads: int | None = None) -> None:
+    """Run ``todo`` in ``run.at_once`` worker processes, each executing one job at a time.
+
+    The jobs are independent (a part carries its searches' choices in its parameters), so any
+    order gives the same results; the longest (by last wall time, unknown ones first) start first,
+    which shortens the whole run. A worker is a fork of this process, and each job's kernel gets
+    ``threads`` CPU threads (the caller's ``OMP_NUM_THREADS``, else cores // workers): a notebook's
+    digits can depend on its thread count, so the count is printed. After a failure no further
+    job starts; the running ones finish and keep their records, then :class:`NotebookFailed`
+    names every failed job.
+    """
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    if threads is None:
+        threads = int(os.environ.get(THREADS_ENV) or max(1, (os.cpu_count() or 1) // run.at_once))
+    print(f"{run.at_once} jobs at once, {THREADS_ENV}={threads} in each", flush=True)
+    pending = sorted(todo, key=lambda j: -(run.estimate.get(j.name) or float("inf")))
+    failures: list[str] = []
+    with ProcessPoolExecutor(run.at_once, mp_context=multiprocessing.get_context("fork"),
+                             initializer=_worker_threads, initargs=(threads,)) as pool:
+        running = {}
+        while pending or running:
+            while pending and not failures and len(running) < run.at_once:
+                job = pending.pop(0)
+                run.started(job)
+                running[pool.submit(_run_job, job, run, False, f"{job.name}: ")] = job
+            if not running:
+                break
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:
+                job = running.pop(future)
+                try:
+                    run.finished(job, future.result())
+                except Exception as e:  # NotebookFailed names its cell; anything else, e.g. a killed worker
+                    failures.append(str(e) if isinstance(e, NotebookFailed) else f"{job.name}: {type(e).__name__}: {e}")
+                    print(f"{run.tag(job)}: FAILED ({failures[-1]})", flush=True)
+    if failures:
+        rest = f"; {len(pending)} not started" if pending else ""
+        raise NotebookFailed("; ".join(failures) + rest)
 
 
 def write_record(job: Job, digests: dict[str, str] | None, seconds: float | None) -> Path:
@@ -516,7 +620,8 @@ def write_record(job: Job, digests: dict[str, str] | None, seconds: float | None
     return job.record
 
 
-def _left(estimate: dict[str, float | None], finished: set[str]) -> str:
+def _left(estimate: dict[str, float | None], finished: set[str], at_once: int = 1) -> str:
+    """``, left ~...``: the last wall times of the jobs not finished, divided among ``at_once`` workers."""
     rest = [s for k, s in estimate.items() if k not in finished]
     if not rest:
         return ""
@@ -524,7 +629,7 @@ def _left(estimate: dict[str, float | None], finished: set[str]) -> str:
     unknown = sum(1 for s in rest if not s)
     if not known:
         return f", left ? ({unknown} never timed)"
-    return f", left ~{duration(known)}" + (f" + {unknown} never timed" if unknown else "")
+    return f", left ~{duration(known / at_once)}" + (f" + {unknown} never timed" if unknown else "")
 
 
 # -- command line ---------------------------------------------------------------------------------
@@ -550,9 +655,22 @@ outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html
            any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md
 progress:  one line per notebook with its time and the time left (from the previous run), plus
            the notebooks' own progress lines (thesis_lib.progress); figures render inline.
+at once:   --jobs N runs up to N parts side by side, longest first (the parts are independent, so
+           the results are those of one at a time); each kernel gets OMP_NUM_THREADS threads, yours
+           if set, else cores // N. A notebook without a `threads` parameter (03) can change its
+           digits with the thread count: the default's committed results ran one thread per part,
+           two parts at once on 2 cores (make reproduce JOBS=2 does the same). After a failure no
+           new part starts; the running ones finish and keep their records.
 exit status: 0 done; 1 a notebook failed (its cell named, NN.FAILED.ipynb/.html kept);
            2 bad parameters or missing real data (nothing was run)
 """
+
+
+def _at_least_one(text: str) -> int:
+    n = int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"need at least 1, not {n}")
+    return n
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -571,6 +689,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no per-cell progress bar")
     parser.add_argument("--dry-run", action="store_true",
                         help="run nothing: list what would run and why (the inputs changed since the last run)")
+    parser.add_argument("--jobs", "-j", type=_at_least_one, default=1, metavar="N",
+                        help="run up to N notebooks (parts) at once, each in a process of its own with "
+                             "OMP_NUM_THREADS threads (yours if set, else cores // N; see below; default 1)")
     parser.add_argument("--staged", action="store_true",
                         help="also run notebooks/staged/ (chapters whose default-profile results are not committed "
                              "yet; they run in the smoke profile in CI)")
@@ -590,7 +711,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     try:
         regenerate(args.profile, args.only, args.results_base, args.data_root, args.force, not args.no_progress,
-                   staged=args.staged)
+                   staged=args.staged, workers=args.jobs)
     except NotebookFailed as e:
         print(f"regenerate failed: {e}", file=sys.stderr)
         return 1
