@@ -63,6 +63,20 @@ def test_runner_executes_records_and_skips(tmp_path, capsys):
     assert "01_good: done" in capsys.readouterr().out
 
 
+def _parted_notebook(nbdir, body: str, monkeypatch, parts) -> Path:
+    """``nbdir/01_parted.ipynb`` with a ``part`` parameter, run in ``parts`` as params.load_parts
+    gives them for a profile file with ``parts: {a: {}, b: {}, ...}``."""
+    nbdir.mkdir(exist_ok=True)
+    nb = nbdir / "01_parted.ipynb"
+    _notebook(nb, body)
+    book = nbformat.read(str(nb), as_version=4)
+    book.cells[1].source += "\npart = None"
+    nbformat.write(book, str(nb))
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
+        rg._make_job(nb, profile, root, p, {"part": p}) for p in parts])
+    return nb
+
+
 PARTED = """
 from thesis_lib.experiments.base import Cell
 from thesis_lib.outputs import Outputs
@@ -75,17 +89,9 @@ out.cells([Cell("3.4", "Ours (Sparse, Skeleton)" if part == "a" else "Ours (Dens
 @pytest.mark.slow
 def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_path, monkeypatch, capsys):
     nbdir = tmp_path / "nbs"
-    nbdir.mkdir()
-    nb = nbdir / "01_parted.ipynb"
-    _notebook(nb, PARTED)
-    book = nbformat.read(str(nb), as_version=4)
-    book.cells[1].source += "\npart = None"
-    nbformat.write(book, str(nb))
+    _parted_notebook(nbdir, PARTED, monkeypatch, ("a", "b"))
     base = tmp_path / "results"
     root = base / "smoke"
-    # what params.load_parts gives for a profile file with `parts: {a: {}, b: {}}`
-    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
-        rg._make_job(nb, profile, root, p, {"part": p}) for p in ("a", "b")])
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
     for p in ("a", "b"):
         executed = nbformat.read(str(root / "notebooks" / f"01_parted.{p}.ipynb"), as_version=4)
@@ -160,17 +166,10 @@ out.cells([Cell("3.4", "Ours (Sparse, Skeleton)" if part == "a" else "Ours (Dens
 @pytest.mark.slow
 def test_jobs_at_once_run_side_by_side_with_their_threads_and_a_failure_stops_new_ones(tmp_path, monkeypatch, capsys):
     nbdir = tmp_path / "nbs"
-    nbdir.mkdir()
-    nb = nbdir / "01_parted.ipynb"
-    _notebook(nb, AT_ONCE)
-    book = nbformat.read(str(nb), as_version=4)
-    book.cells[1].source += "\npart = None"
-    nbformat.write(book, str(nb))
+    parts = ("a", "b", "c", "d")
+    nb = _parted_notebook(nbdir, AT_ONCE, monkeypatch, parts)
     base = tmp_path / "results"
     root = base / "smoke"
-    parts = ("a", "b", "c", "d")
-    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
-        rg._make_job(nb, profile, root, p, {"part": p}) for p in parts])
     monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
     monkeypatch.setattr(os, "cpu_count", lambda: 6)
     # the longest by their last run start first: d (the shortest) waits, c fails, so d never starts
@@ -191,8 +190,7 @@ def test_jobs_at_once_run_side_by_side_with_their_threads_and_a_failure_stops_ne
     assert "[4/4] 01_parted.d" not in out
     # the caller's thread count is kept; the rest runs, and the report has both parts' cells
     monkeypatch.setenv("OMP_NUM_THREADS", "1")
-    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
-        rg._make_job(nb, profile, root, p, {"part": p}) for p in ("a", "b")])
+    _parted_notebook(nbdir, AT_ONCE, monkeypatch, ("a", "b"))
     shutil.rmtree(base / "flags")  # (c's FAILED.html, which a and b wait for, is still there)
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, force=True, workers=3)
     assert "2 jobs at once, OMP_NUM_THREADS=1 in each" in capsys.readouterr().out  # no more workers than jobs
