@@ -277,8 +277,10 @@ if ais_overrides and not spec.ais:
     raise SystemExit(f"--ais needs an AIS row; {args.row!r} trains without AIS")
 # as notebook 02: AIS rows augment, others not
 augment = si.ais_for(spec.representation, spec.ais, **ais_overrides)
-samples, prereduced = si.row_samples(utd.records, spec)
-cache_id = si._cache_id(utd, spec)
+# fused rows as the parts draw them, with the parameters' fused_scaling (per_modality); until this line
+# the probe drew them with row_samples' default, the thesis's whole-image scaling (see the docstring)
+samples, prereduced = si.row_samples(utd.records, spec, p["fused_scaling"])
+cache_id = si._cache_id(utd, spec, p["fused_scaling"])
 if args.per_sensor:
     if spec.modality != "inertial":
         raise SystemExit(f"--per-sensor needs an inertial row; {args.row!r} draws {spec.modality}")
