@@ -60,6 +60,13 @@ notebook 02 now carries (Lite0 ImageNet 64 px 40 epochs, lr 3e-3, wd 0.05), one 
   ``--row "Ours (Sparse, Fused)"`` 64 px 66.4 / 62.0, 128 px 68.2 / 69.4 (paired +1.8 / +7.4);
   ``--row "Ours (Sparse, Inertial)"`` 64 px 61.7 / 63.9, 128 px 69.2 / 74.1 (paired +7.5 / +10.2);
   ~640 s per 128 px fold against ~200.
+  These Sparse Fused folds, and the Sparse Fused + AIS ones below, drew the fused images with the
+  thesis's whole-image scaling, not the parts' ``fused_scaling: per_modality``: until 6314237 the probe
+  passed no scaling to ``row_samples``. Remeasured at 6314237 on the parts' images (folds 1 / 7, one
+  thread, two side by side, beside CI for part of it): Sparse Fused 64 px 86.0 / 74.1, 128 px 87.9 / 79.6
+  (paired +1.9 / +5.5); Sparse Fused + AIS 64 px 78.5 / 77.8, 128 px 84.1 / 85.2 (paired +5.6 / +7.4),
+  ~240 s per 64 px fold and ~1,020-1,170 s per 128 px fold. Both rows stay ahead at 128 px on both folds,
+  so the parts' 128 px stands on the images they train.
 - ``--row "Ours (Dense, Skeleton)"`` (at e0373ad on the second machine, four folds; the 64 px
   fold 1 repeated 87.9 to the digit, so the 64 px folds are the ones recorded above for
   ``lr=0.003 weight_decay=0.05``): 64 px 87.9 / 88.9 / 84.3 / 96.3, mean 89.3 +- 4.4; 128 px
@@ -277,7 +284,7 @@ if ais_overrides and not spec.ais:
     raise SystemExit(f"--ais needs an AIS row; {args.row!r} trains without AIS")
 # as notebook 02: AIS rows augment, others not
 augment = si.ais_for(spec.representation, spec.ais, **ais_overrides)
-# fused rows as the parts draw them, with the parameters' fused_scaling (per_modality); until this line
+# fused rows as the parts draw them, with the parameters' fused_scaling (per_modality); until 6314237
 # the probe drew them with row_samples' default, the thesis's whole-image scaling (see the docstring)
 samples, prereduced = si.row_samples(utd.records, spec, p["fused_scaling"])
 cache_id = si._cache_id(utd, spec, p["fused_scaling"])
