@@ -570,7 +570,8 @@ def test_a_smoke_notebook_runs_offline_and_twice_gives_identical_tables(tmp_path
     assert (a / "REPORT.md").read_bytes() == (b / "REPORT.md").read_bytes()
 
 
-def test_dry_run_status_says_what_would_run_and_which_inputs_changed(tmp_path, capsys):
+def test_dry_run_status_says_what_would_run_and_which_inputs_changed(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: None)  # the listing alone, on any CPU
     nb = tmp_path / "01_x.ipynb"
     _notebook(nb, "pass")
     results = tmp_path / "results"
@@ -619,3 +620,31 @@ def test_dry_run_status_says_what_would_run_and_which_inputs_changed(tmp_path, c
     assert out[0].startswith("00_") and all(": would run, never run" in line for line in out[:-1])
     assert out[-1].startswith(f"{len(out) - 1} of {len(out) - 1} would run")
     assert not (tmp_path / "none").exists()
+
+
+def test_jobs_in_bf16_are_warned_about_where_the_cpu_only_emulates_it(tmp_path, capsys, monkeypatch):
+    import torch
+
+    # asked in a child interpreter; its answer agrees with this one's torch
+    native = torch.cuda.is_available() or torch.ops.mkldnn._is_mkldnn_bf16_supported()
+    assert rg.emulated_bf16() == (None if native else torch.backends.cpu.get_cpu_capability())
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: "AVX2")
+    warning = rg.bf16_warning({"03_x.headline": {"precision": "bf16-mixed"}, "02_x": {"precision": None}, "04_x": {}})
+    assert warning.startswith("warning: 03_x.headline train under precision bf16-mixed, but this CPU (AVX2)")
+    assert "02_x" not in warning and "precision: 32-true" in warning
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: None)  # native bf16, or a GPU takes it
+    assert rg.bf16_warning({"03_x": {"precision": "bf16-mixed"}}) is None
+
+    def never():
+        raise AssertionError("the CPU was asked though no job trains in bf16")
+
+    monkeypatch.setattr(rg, "emulated_bf16", never)
+    assert rg.bf16_warning({"02_x": {"precision": "32-true"}, "04_x": {}}) is None
+    # the dry run ends with the warning where a job that would run trains in bf16 (notebook 03's smoke does)
+    from thesis_lib.__main__ import main
+
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: "AVX2")
+    assert main(["regenerate", "--dry-run", "--profile", "smoke", "--only", "03", "--results-base",
+                 str(tmp_path / "none")]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1].startswith("warning: 03_fusion_gcn train under precision bf16-mixed, but this CPU (AVX2)")
