@@ -146,8 +146,9 @@ parts:
     <<: *dense_inertial_ais
     seeds: [2]
   # The fused rows in three parts: their sparse images train at 128 px, measured ahead of 64 px on
-  # both held-out subjects (scripts/probe_signal_recipe.py --image-size 128 --subjects 1 7: Sparse
-  # Fused +1.8 / +7.4, Sparse Fused + AIS +8.4 / +6.4 pp).
+  # both held-out subjects on the per-modality images they train (scripts/probe_signal_recipe.py
+  # --image-size 128 --subjects 1 7: Sparse Fused +1.9 / +5.5, Sparse Fused + AIS +5.6 / +7.4 pp; the
+  # first folds, +1.8 / +7.4 and +8.4 / +6.4, were drawn with the whole-image scaling by a probe fault).
   sparse-fused:                    # 1 run at 128 px
     <<: *train
     image_size: {sparse: 128, dense: 64}
