@@ -640,11 +640,15 @@ def test_jobs_in_bf16_are_warned_about_where_the_cpu_only_emulates_it(tmp_path, 
 
     monkeypatch.setattr(rg, "emulated_bf16", never)
     assert rg.bf16_warning({"02_x": {"precision": "32-true"}, "04_x": {}}) is None
-    # the dry run ends with the warning where a job that would run trains in bf16 (notebook 03's smoke does)
+    # the dry run ends with the warning where a job that would run trains in bf16, not where it is current
     from thesis_lib.__main__ import main
 
     monkeypatch.setattr(rg, "emulated_bf16", lambda: "AVX2")
-    assert main(["regenerate", "--dry-run", "--profile", "smoke", "--only", "03", "--results-base",
-                 str(tmp_path / "none")]) == 0
+    monkeypatch.setattr(rg, "status", lambda *a, **k: [
+        rg.JobStatus("03_x.a", "never run", params={"precision": "bf16-mixed"}),
+        rg.JobStatus("03_x.b", "current", params={"precision": "bf16-mixed"}),
+        rg.JobStatus("02_x", "never run", params={"precision": "32-true"})])
+    assert main(["regenerate", "--dry-run", "--profile", "smoke"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[-1].startswith("warning: 03_fusion_gcn train under precision bf16-mixed, but this CPU (AVX2)")
+    assert out[-2].startswith("2 of 3 would run")
+    assert out[-1].startswith("warning: 03_x.a train under precision bf16-mixed, but this CPU (AVX2)")
