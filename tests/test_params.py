@@ -121,6 +121,39 @@ def test_a_bad_part_is_an_error_naming_the_file(tmp_path, monkeypatch, parts, ma
         P.load_parts("05_detr_segmentation", "default")
 
 
+@dataclasses.dataclass(frozen=True)
+class _Pooled(P.NotebookParams):
+    """A made-up notebook whose parts may pool earlier ones."""
+
+    part: str | None
+    seeds: list[int]
+    pool: list[str]
+
+
+@pytest.mark.parametrize("parts, match", [
+    ("parts: {s0: {seeds: [0]}, s1: {seeds: [1]}, both: {pool: [s0, s1]}}", None),
+    ("parts: {both: {pool: [s0]}, s0: {seeds: [0]}}", r"part 'both': pool names \['s0'\], not parts defined "
+                                                        r"before it \(before it: \[\]\)"),
+    ("parts: {s0: {pool: [s0]}}", r"part 's0': pool names \['s0'\]"),
+    ("parts: {s0: {seeds: [0]}, both: {pool: [s0, s9]}}", r"99_pooled.yaml: part 'both': pool names \['s9'\].*"
+                                                           r"\(before it: \['s0'\]\)"),
+])
+def test_a_part_pools_only_parts_defined_before_it(tmp_path, monkeypatch, parts, match):
+    monkeypatch.setattr(P, "PARAMS_DIR", tmp_path)
+    monkeypatch.setitem(P.SCHEMAS, "99_pooled", _Pooled)
+    (tmp_path / "smoke").mkdir()
+    (tmp_path / "99_pooled.yaml").write_text(
+        "profile: default\ndata_root: null\nresults_base: null\nseed: 0\nrequire_real: false\npart: null\n"
+        "seeds: [0, 1]\npool: []\n")
+    (tmp_path / "smoke" / "99_pooled.yaml").write_text("profile: smoke\n" + parts + "\n")
+    if match is None:
+        got = P.load_parts("99_pooled", "smoke")
+        assert [(p["seeds"], p["pool"]) for p in got.values()] == [([0], []), ([1], []), ([0, 1], ["s0", "s1"])]
+        return
+    with pytest.raises(P.ParamsError, match=match):
+        P.load_parts("99_pooled", "smoke")
+
+
 @pytest.fixture
 def params_dir(tmp_path, monkeypatch):
     """A params/ folder of one notebook, 06_simitate, to break in each test."""

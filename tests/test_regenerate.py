@@ -199,6 +199,77 @@ def test_jobs_at_once_run_side_by_side_with_their_threads_and_a_failure_stops_ne
     assert "Ours (Sparse, Skeleton)" in report and "Ours (Dense, Skeleton)" in report
 
 
+POOLING = """
+import time
+from pathlib import Path
+from thesis_lib.outputs import Outputs
+flags = Path(results_base) / "flags"
+flags.mkdir(parents=True, exist_ok=True)
+if part == "pooled":
+    # reads what the parts it pools wrote: had it started before they finished, this would fail
+    total = sum(int((flags / f"{p}.value").read_text()) for p in ("a", "b"))
+    Outputs("01_parted.pooled", profile, base=results_base).table("pooled", ["sum"], [[total]], source="synthetic")
+else:
+    time.sleep(2)
+    (flags / f"{part}.value").write_text("1" if part == "a" else "2")
+    Outputs(f"01_parted.{part}", profile, base=results_base).table(part, ["value"], [[1]], source="synthetic")
+(flags / f"{part}.runs").write_text(str(int((flags / f"{part}.runs").read_text()) + 1)
+                                    if (flags / f"{part}.runs").exists() else "1")
+"""
+
+
+@pytest.mark.slow
+def test_a_pooling_part_runs_after_its_parts_and_again_when_one_of_them_reruns(tmp_path, monkeypatch, capsys):
+    nbdir = tmp_path / "nbs"
+    nb = _parted_notebook(nbdir, POOLING, monkeypatch, ())
+    parts = {"a": {"part": "a"}, "b": {"part": "b"}, "pooled": {"part": "pooled", "pool": ["a", "b"]}}
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: [
+        rg._make_job(nb, profile, root, p, dict(params)) for p, params in parts.items()])
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: None)
+    base = tmp_path / "results"
+    root, flags = base / "smoke", base / "flags"
+
+    def runs():
+        return {p: int((flags / f"{p}.runs").read_text()) for p in parts if (flags / f"{p}.runs").exists()}
+
+    def dry():
+        return {s.name.split(".")[1]: s for s in rg.status("smoke", base=base, notebook_dir=nbdir)}
+
+    # the pooling part comes first by its last wall time (longest first), yet waits for a and b
+    for p, seconds in (("a", 10), ("b", 5), ("pooled", 100)):
+        rg.write_record(rg._make_job(nb, "smoke", root, p, parts[p]), None, seconds)
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, workers=2)
+    assert runs() == {"a": 1, "b": 1, "pooled": 1}
+    assert "| 3 |" in (root / "tables" / "pooled.md").read_text()
+    assert rg.Job(nb, parts["pooled"], (), (), root / "x").after == ("01_parted.a", "01_parted.b")
+    assert {k for k in json.loads((root / "records" / "01_parted.pooled.json").read_text())["inputs"]
+            if k.startswith("part ")} == {"part 01_parted.a", "part 01_parted.b"}
+    assert all(s.state == "current" for s in dry().values())
+    # a rerun of a pooled part, forced with the same inputs, makes the pooling part stale, and
+    # a plain run then reruns only that one
+    rg.regenerate("smoke", only=["01.a"], base=base, notebook_dir=nbdir, progress=False, force=True)
+    st = dry()
+    assert (st["a"].state, st["b"].state, st["pooled"].state) == ("current", "current", "changed")
+    assert st["pooled"].changed == ("part 01_parted.a",)
+    capsys.readouterr()
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    assert runs() == {"a": 2, "b": 1, "pooled": 2}
+    assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
+    # a pooled part that would run makes the pooling part one that would run, and running the
+    # pooling part alone is refused: it would pool out-of-date outputs
+    (root / ".state" / "01_parted.b.json").write_text(json.dumps({"fingerprint": None}))
+    st = dry()
+    assert (st["b"].state, st["pooled"].state, st["pooled"].changed) == (
+        "interrupted or still running", "changed", ("part 01_parted.b",))
+    assert "01_parted.pooled: would run, changed: part 01_parted.b" in st["pooled"].line()
+    with pytest.raises(SystemExit, match=r"the parts \['01_parted.b'\] would run, and a part chosen to run "
+                                         r"pools their outputs"):
+        rg.regenerate("smoke", only=["01.pooled"], base=base, notebook_dir=nbdir, progress=False)
+    assert runs() == {"a": 2, "b": 1, "pooled": 2}
+    rg.regenerate("smoke", only=["01"], base=base, notebook_dir=nbdir, progress=False)
+    assert runs() == {"a": 2, "b": 2, "pooled": 3}
+
+
 def test_only_selects_by_name_or_number(tmp_path):
     for name in ("00_a", "01_b"):
         _notebook(tmp_path / f"{name}.ipynb", "pass")

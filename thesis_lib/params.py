@@ -19,6 +19,12 @@ into parts: its base or profile file maps part names to parameter overrides,
 per part, as ``NN_name.<part>`` with ``part`` set (:func:`load_parts`). Each part is skipped,
 timed and recorded on its own, so one hour-long part can be regenerated without the others. A
 notebook with parts has a ``part`` field (None when run by hand) and names its outputs by it.
+
+Pooling parts. A notebook whose schema has a :data:`POOL` field may give a part the names of
+earlier parts whose outputs it reads, ``pool: [skeleton-s0, skeleton-s1]``: e.g. a table over
+three seeds that three parts trained. The runner runs it after them, and again whenever one of
+them has run again (:mod:`thesis_lib.regenerate`); :func:`load_parts` checks that every name is a
+part defined before it, so the parts' file order is an order to run them in.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from .config import PROFILES, REPO_ROOT, check_profile
 
 PARAMS_DIR = REPO_ROOT / "params"
 PARTS = "parts"  # the runner's key (not a notebook parameter): part name -> overrides
+POOL = "pool"    # a part's parameter (where its schema has one): earlier parts whose outputs it reads
 PART_NAME = re.compile(r"^[a-z0-9][a-z0-9-]*$")  # becomes a file name: NN_name.<part>.ipynb
 Profile = Literal["smoke", "default", "thesis"]
 
@@ -368,6 +375,11 @@ def load_parts(notebook: str, profile: str) -> dict[str, dict]:
             raise ParamsError(f"{path}: part {name!r} must map parameter names to values")
         _check_keys(path, overrides, settable, where=f"part {name!r}: ")
         out[name] = {**params, **overrides, "part": name}
+        pooled = out[name].get(POOL) or []
+        unknown = [p for p in pooled if p not in out or p == name]
+        if unknown:
+            raise ParamsError(f"{path}: part {name!r}: {POOL} names {unknown}, not parts defined before it "
+                              f"(before it: {list(out)[:-1]})")
     return out
 
 

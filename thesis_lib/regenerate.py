@@ -36,11 +36,16 @@ Parts. A notebook longer than a session (about an hour on the default CPU) is ru
 profile file maps part names to parameter overrides (``parts:``, :func:`thesis_lib.params.load_parts`),
 and each part is a job of its own, ``NN_name.<part>``: its executed notebook
 (``notebooks/NN_name.<part>.ipynb``), manifest, regenerated cells and record, so one part is
-skipped, rerun (``--only NN.<part>``) or timed without the others.
+skipped, rerun (``--only NN.<part>``) or timed without the others. A part may pool earlier parts
+(its ``pool`` parameter, e.g. a table over the seeds that three parts trained): it runs after
+them, and is stale whenever one of them would run or has run again since it ran (its inputs
+include their committed records, :func:`inputs`); ``--only`` of a pooling part whose pooled
+parts would run, without them, is refused.
 
 At once. ``--jobs N`` (``workers``) runs up to N jobs side by side, each in a worker process of
 its own (:func:`_run_at_once`), with ``OMP_NUM_THREADS`` threads per kernel; the jobs are
-independent, so the results are those of a run one at a time with that thread count.
+independent but for pooling parts, which start once the parts they pool have finished, so the
+results are those of a run one at a time with that thread count.
 
 Staged chapters. ``notebooks/staged/NN_*.ipynb`` are chapters whose code and smoke run are in
 place but whose default-profile results are not committed yet; ``--staged`` includes them, so
@@ -124,6 +129,11 @@ class Job:
     def name(self) -> str:
         """``NN_name``, or ``NN_name.<part>``: the name of its outputs and records."""
         return part_name(self.nb, self.part)
+
+    @property
+    def after(self) -> tuple[str, ...]:
+        """The jobs (``NN_name.<part>``) whose outputs this part pools: its ``pool`` parameter."""
+        return tuple(part_name(self.nb, p) for p in self.params.get(P.POOL) or ())
 
     @property
     def last(self) -> dict:
@@ -219,14 +229,17 @@ def fingerprint(job: Job, profile: str, root: Path, data_root: Path | None) -> s
     What is hashed is what can change a result: the notebook's bytes (under its file name, so a
     notebook promoted from ``staged/`` keeps its record), its resolved parameters (values, not the
     parameter files: a comment, or another part's overrides, change nothing), the environment pins,
-    the library files it imported (by repository-relative path), the data root and the data.
+    the library files it imported (by repository-relative path), the data root and the data; and
+    for a pooling part the committed records of the parts it pools (:func:`pooled_records`).
     """
     files = _input_files(job, root)
     if files is None:
         return None
-    h = hashlib.sha256(json.dumps({"profile": profile, "data_root": str(data_root) if data_root else None,
-                                   "data": data_identity(data_root, job.reads), "params": job.params},
-                                  sort_keys=True, default=str).encode())
+    hashed = {"profile": profile, "data_root": str(data_root) if data_root else None,
+              "data": data_identity(data_root, job.reads), "params": job.params}
+    if job.after:  # only there, so that the fingerprints of other jobs stay what their records hold
+        hashed["pooled"] = pooled_records(job, root)
+    h = hashlib.sha256(json.dumps(hashed, sort_keys=True, default=str).encode())
     for key, data in files:
         h.update(key.encode())
         h.update(data)
@@ -243,6 +256,13 @@ def _input_files(job: Job, root: Path) -> list[tuple[str, bytes]] | None:
     paths = [(job.nb.name, job.nb), ("environment.txt", REPO_ROOT / "environment.txt")] + \
         [(m, REPO_ROOT / m) for m in modules]
     return [(key, p.read_bytes() if p.exists() else b"<missing>") for key, p in paths]
+
+
+def pooled_records(job: Job, root: Path) -> dict[str, dict]:
+    """Job name -> the committed record (inputs and wall time) of each part ``job`` pools; {} for
+    one that pools none. Each run of a pooled part rewrites its record, its wall time at least,
+    so a pooling part is stale after any rerun of a part it reads, forced or not."""
+    return {name: _read_record(root / "records" / f"{name}.json") for name in job.after}
 
 
 def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[str, str] | None:
@@ -262,6 +282,7 @@ def inputs(job: Job, profile: str, root: Path, data_root: Path | None) -> dict[s
     out = {"profile": digest(value(profile)), "data root": digest(value(str(data_root) if data_root else None))}
     out |= {f"data {k}": digest(value(v)) for k, v in data_identity(data_root, job.reads).items()}
     out |= {f"param {k}": digest(value(v)) for k, v in job.params.items()}
+    out |= {f"part {k}": digest(value(v)) for k, v in pooled_records(job, root).items()}
     out |= {key: digest(data) for key, data in files}
     return out
 
@@ -322,14 +343,40 @@ def job_status(job: Job, profile: str, root: Path, data_root: Path | None) -> Jo
     return JobStatus(job.name, "changed", changed, last.get("seconds"))
 
 
+def job_statuses(jobs: list[Job], profile: str, root: Path, data_root: Path | None) -> dict[str, JobStatus]:
+    """Job name -> :func:`job_status`, where a part that pools a part that would run would run too
+    (``changed: part NN_name.<part>``): its inputs are that part's outputs. ``jobs`` in file order,
+    so the pooled parts come first (:func:`thesis_lib.params.load_parts`)."""
+    out: dict[str, JobStatus] = {}
+    for job in jobs:
+        s = dataclasses.replace(job_status(job, profile, root, data_root), params=job.params)
+        waiting = [u for u in job.after if u in out and out[u].state != "current"]
+        if s.state == "current" and waiting:
+            s = dataclasses.replace(s, state="changed", changed=tuple(f"part {u}" for u in waiting))
+        out[job.name] = s
+    return out
+
+
 def status(profile: str, only: list[str] | None = None, base: str | Path | None = None,
            data_root: str | None = None, notebook_dir: Path = NOTEBOOK_DIR, staged: bool = False) -> list[JobStatus]:
     """For every job :func:`regenerate` would consider: would it run, and why (nothing is run)."""
     check_profile(profile)
     root = results_dir(profile, Path(base).resolve() if base else None)
     resolved = resolve_data_root(data_root)
-    jobs = select([j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)], only)
-    return [dataclasses.replace(job_status(j, profile, root, resolved), params=j.params) for j in jobs]
+    every = [j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)]
+    states = job_statuses(every, profile, root, resolved)  # a pooling part needs its pooled parts' states
+    return [states[j.name] for j in select(every, only)]
+
+
+def check_pooled(jobs: list[Job], plan: list[bool], states: dict[str, JobStatus]) -> None:
+    """Refuse to run a pooling part while a part it pools would run but is not among ``jobs``
+    (``--only NN.<pooling part>``): it would pool outputs that are out of date."""
+    chosen = {j.name for j in jobs}
+    stale = sorted({u for j, runs in zip(jobs, plan) if runs for u in j.after
+                    if u not in chosen and states[u].state != "current"})
+    if stale:
+        raise SystemExit(f"the parts {stale} would run, and a part chosen to run pools their outputs: "
+                         "run them too (e.g. --only with the notebook's number runs every part)")
 
 
 def emulated_bf16() -> str | None:
@@ -518,9 +565,12 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     if data_root is not None and not Path(data_root).expanduser().is_dir():
         raise DataMissing(f"--data-root {data_root}: no such folder")
     resolved = resolve_data_root(data_root)
-    jobs = select([j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)], only)
+    every = [j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)]
+    jobs = select(every, only)
     # Decide everything first: which notebooks run, whether their data is there, how long it takes.
-    plan = [force or job_status(job, profile, root, resolved).state != "current" for job in jobs]
+    states = job_statuses(every, profile, root, resolved)
+    plan = [force or states[job.name].state != "current" for job in jobs]
+    check_pooled(jobs, plan, states)
     check_data([j for j, run in zip(jobs, plan) if run], resolved, data_root)
     todo = [j for j, run in zip(jobs, plan) if run]
     at_once = min(workers, len(todo)) or 1
@@ -612,8 +662,9 @@ def _run_at_once(run: _Run, todo: list[Job], threads: int | None = None) -> None
     """Run ``todo`` in ``run.at_once`` worker processes, each executing one job at a time.
 
     The jobs are independent (a part carries its searches' choices in its parameters), so any
-    order gives the same results; the longest (by last wall time, unknown ones first) start first,
-    which shortens the whole run. A worker is a fork of this process, and each job's kernel gets
+    order gives the same results, except that a pooling part starts only when the parts it pools
+    (:attr:`Job.after`) among ``todo`` have finished; the longest (by last wall time, unknown ones
+    first) start first, which shortens the whole run. A worker is a fork of this process, and each job's kernel gets
     ``threads`` CPU threads (the caller's ``OMP_NUM_THREADS``, else cores // workers): a notebook's
     digits can depend on its thread count, so the count is printed. After a failure no further
     job starts; the running ones finish and keep their records, then :class:`NotebookFailed`
@@ -632,7 +683,12 @@ def _run_at_once(run: _Run, todo: list[Job], threads: int | None = None) -> None
         running = {}
         while pending or running:
             while pending and not failures and len(running) < run.at_once:
-                job = pending.pop(0)
+                waiting = {j.name for j in pending} | {j.name for j in running.values()}
+                ready = [j for j in pending if not set(j.after) & waiting]
+                if not ready:
+                    break  # a pooling part waits for its pooled parts, which are running
+                job = ready[0]
+                pending.remove(job)
                 run.started(job)
                 running[pool.submit(_run_job, job, run, False, f"{job.name}: ")] = job
             if not running:
@@ -689,13 +745,14 @@ skipping:  a notebook is skipped when its source, its parameter values (comments
            last complete run; --force runs it anyway. An interrupted run is always rerun.
 parts:     a notebook whose profile file has `parts:` runs once per part, as NN_name.<part> (its own
            executed notebook, manifest, cells and skip record); --only NN runs every part,
-           --only NN.<part> one of them
+           --only NN.<part> one of them. A part with `pool: [other parts]` reads their outputs:
+           it runs after them and reruns whenever one of them runs again
 outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html (the same, for
            any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md
 progress:  one line per notebook with its time and the time left (from the previous run), plus
            the notebooks' own progress lines (thesis_lib.progress); figures render inline.
 at once:   --jobs N runs up to N parts side by side, longest first (the parts are independent, so
-           the results are those of one at a time); each kernel gets OMP_NUM_THREADS threads, yours
+           the results are those of one at a time; a pooling part waits for its pooled parts); each kernel gets OMP_NUM_THREADS threads, yours
            if set, else cores // N. A notebook without a `threads` parameter (03) can change its
            digits with the thread count: the default's committed results ran one thread per part,
            two parts at once on 2 cores (make reproduce JOBS=2 does the same). After a failure no
