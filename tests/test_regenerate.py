@@ -112,6 +112,46 @@ def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_pat
     shutil.rmtree(root / ".state")
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
     assert capsys.readouterr().out.count("unchanged since its last run, skipped") == 2
+    # part b is dropped from the profile: its outputs go once a run succeeds, and the report forgets it
+    _parted_notebook(nbdir, PARTED, monkeypatch, ("a",))
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    out = capsys.readouterr().out
+    assert "01_parted.b: no such notebook part any more; removed its 5 file(s)" in out
+    assert not list(root.rglob("01_parted.b*")) and (root / "regenerated" / "01_parted.a.csv").exists()
+    report = (root / "REPORT.md").read_text()
+    assert "notebooks/01_parted.a.ipynb" in report and "01_parted.b" not in report
+
+
+def test_obsolete_runs_are_found_and_only_their_unclaimed_outputs_removed(tmp_path, monkeypatch, capsys):
+    nb = tmp_path / "03_x.ipynb"
+    _notebook(nb, "pass")
+    root = tmp_path / "smoke"
+    jobs = [rg._make_job(nb, "smoke", root, p, {"part": p}) for p in ("a", "b")]
+    written = {"a": ["tables/shared.md", "tables/a.md"], "b": ["tables/b.md"], "old": ["tables/shared.md", "tables/old.md"],
+               None: ["tables/whole.md"]}
+    for part, outputs in written.items():
+        name = rg.part_name(nb, part)
+        for rel in outputs + [f"notebooks/{name}.ipynb", f"records/{name}.json"]:
+            (root / rel).parent.mkdir(parents=True, exist_ok=True)
+            (root / rel).write_text("{}")
+        (root / "manifest").mkdir(exist_ok=True)
+        (root / "manifest" / f"{name}.json").write_text(json.dumps({"outputs": {o: {} for o in outputs}}))
+    (root / "records" / "03_xy.json").write_text("{}")  # another notebook whose name starts alike
+    # the part `old` and the notebook's unparted run are no jobs any more, and the dry run says so
+    assert rg.obsolete([nb], jobs, root) == ["03_x", "03_x.old"]
+    monkeypatch.setattr(rg, "notebooks", lambda *a, **k: [nb])
+    monkeypatch.setattr(rg, "jobs_for", lambda nb, profile, root: jobs)
+    monkeypatch.setattr(rg, "emulated_bf16", lambda: None)
+    from thesis_lib.__main__ import main
+
+    assert main(["regenerate", "--dry-run", "--profile", "smoke", "--results-base", str(tmp_path)]) == 0
+    assert "03_x.old: no such notebook part any more; the next run removes its outputs" in capsys.readouterr().out
+    removed = rg.remove_obsolete(["03_x", "03_x.old"], jobs, root)
+    assert sorted(p.relative_to(root).as_posix() for p in removed) == [
+        "manifest/03_x.json", "manifest/03_x.old.json", "notebooks/03_x.ipynb", "notebooks/03_x.old.ipynb",
+        "records/03_x.json", "records/03_x.old.json", "tables/old.md", "tables/whole.md"]
+    assert (root / "tables" / "shared.md").exists()  # part a wrote it too
+    assert rg.obsolete([nb], jobs, root) == []
 
 
 def test_the_default_chapter_6_run_is_four_jobs_with_their_own_records(tmp_path):

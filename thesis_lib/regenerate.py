@@ -40,7 +40,10 @@ skipped, rerun (``--only NN.<part>``) or timed without the others. A part may po
 (its ``pool`` parameter, e.g. a table over the seeds that three parts trained): it runs after
 them, and is stale whenever one of them would run or has run again since it ran (its inputs
 include their committed records, :func:`inputs`); ``--only`` of a pooling part whose pooled
-parts would run, without them, is refused.
+parts would run, without them, is refused. A run that is no job any more (a part renamed or
+removed, a notebook split differently) leaves outputs that the report would count beside the
+current ones: once a run of its notebook succeeds, they are removed (:func:`remove_obsolete`), and
+``--dry-run`` names them.
 
 At once. ``--jobs N`` (``workers``) runs up to N jobs side by side, each in a worker process of
 its own (:func:`_run_at_once`), with ``OMP_NUM_THREADS`` threads per kernel; the jobs are
@@ -368,6 +371,38 @@ def status(profile: str, only: list[str] | None = None, base: str | Path | None 
     return [states[j.name] for j in select(every, only)]
 
 
+def obsolete(nbs: list[Path], jobs: list[Job], root: Path) -> list[str]:
+    """The runs of ``nbs`` that left a record under ``root`` (``records/``, ``.state/`` or
+    ``manifest/``) but are no job any more: a part renamed or removed, a notebook split into parts
+    or joined again. Their outputs would still reach the report, beside the current runs'."""
+    current, found = {j.name for j in jobs}, set()
+    for nb in nbs:
+        for folder in ("records", ".state", "manifest"):
+            found |= {p.stem for p in (root / folder).glob(f"{nb.stem}*.json")
+                      if p.stem == nb.stem or p.stem.startswith(f"{nb.stem}.")}
+    return sorted(found - current)
+
+
+def remove_obsolete(names: list[str], jobs: list[Job], root: Path) -> list[Path]:
+    """Delete what the runs ``names`` (:func:`obsolete`) wrote: the outputs their manifests list
+    that no current job's manifest lists too, their executed notebooks, manifests and records.
+    Returns the paths removed."""
+    claimed = set()
+    for job in jobs:
+        claimed |= set(_read_record(root / "manifest" / f"{job.name}.json").get("outputs", {}))
+    removed = []
+    for name in names:
+        outputs = _read_record(root / "manifest" / f"{name}.json").get("outputs", {})
+        paths = [root / rel for rel in outputs if rel not in claimed]
+        paths += [root / "notebooks" / f"{name}.ipynb", root / "notebooks" / f"{name}.html",
+                  root / "manifest" / f"{name}.json", root / "records" / f"{name}.json", root / ".state" / f"{name}.json"]
+        for path in paths:
+            if path.is_file():
+                path.unlink()
+                removed.append(path)
+    return removed
+
+
 def check_pooled(jobs: list[Job], plan: list[bool], states: dict[str, JobStatus]) -> None:
     """Refuse to run a pooling part while a part it pools would run but is not among ``jobs``
     (``--only NN.<pooling part>``): it would pool outputs that are out of date."""
@@ -565,7 +600,8 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     if data_root is not None and not Path(data_root).expanduser().is_dir():
         raise DataMissing(f"--data-root {data_root}: no such folder")
     resolved = resolve_data_root(data_root)
-    every = [j for nb in notebooks(only, notebook_dir, staged) for j in jobs_for(nb, profile, root)]
+    nbs = notebooks(only, notebook_dir, staged)
+    every = [j for nb in nbs for j in jobs_for(nb, profile, root)]
     jobs = select(every, only)
     # Decide everything first: which notebooks run, whether their data is there, how long it takes.
     states = job_statuses(every, profile, root, resolved)
@@ -592,6 +628,11 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
                 continue
             run.started(job)
             run.finished(job, _run_job(job, run, progress))
+    # Only after every job succeeded: the outputs of runs that are no job any more go, lest the
+    # report pool them with the current ones (a part renamed, or a notebook split differently).
+    for name in obsolete(nbs, every, root):
+        gone = remove_obsolete([name], every, root)
+        print(f"{name}: no such notebook part any more; removed its {len(gone)} file(s)", flush=True)
     report = compare(profile, base=base)
     print(f"report: {report}", flush=True)
     return report
@@ -746,7 +787,9 @@ skipping:  a notebook is skipped when its source, its parameter values (comments
 parts:     a notebook whose profile file has `parts:` runs once per part, as NN_name.<part> (its own
            executed notebook, manifest, cells and skip record); --only NN runs every part,
            --only NN.<part> one of them. A part with `pool: [other parts]` reads their outputs:
-           it runs after them and reruns whenever one of them runs again
+           it runs after them and reruns whenever one of them runs again. The outputs of a
+           part that is no part any more (renamed, removed, or the notebook split differently)
+           are removed once a run of its notebook succeeds, lest the report count them
 outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html (the same, for
            any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md
 progress:  one line per notebook with its time and the time left (from the previous run), plus
@@ -805,6 +848,10 @@ def run(args: argparse.Namespace) -> int:
             return 2
         for s in found:
             print(s.line())
+        root = results_dir(args.profile, Path(args.results_base).resolve() if args.results_base else None)
+        nbs = notebooks(args.only, staged=args.staged)
+        for name in obsolete(nbs, [j for nb in nbs for j in jobs_for(nb, args.profile, root)], root):
+            print(f"{name}: no such notebook part any more; the next run removes its outputs")
         stale = [s for s in found if s.state != "current"]
         print(f"{len(stale)} of {len(found)} would run" + _left({s.name: s.seconds for s in stale}, set()))
         warning = bf16_warning({s.name: s.params for s in stale})
