@@ -61,6 +61,11 @@ def test_runner_executes_records_and_skips(tmp_path, capsys):
     _notebook(nbdir / "01_good.ipynb", GOOD + "\nx = 1\n")
     rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
     assert "01_good: done" in capsys.readouterr().out
+    # A table the notebook no longer writes does not outlive the rerun.
+    assert (root / "tables" / "counts.csv").exists()
+    _notebook(nbdir / "01_good.ipynb", GOOD.replace('out.table("counts", ["a", "b"], [[1, 2]], source="synthetic")', ""))
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False)
+    assert not list((root / "tables").glob("counts.*")) and (root / "regenerated" / "01_good.csv").exists()
 
 
 def _parted_notebook(nbdir, body: str, monkeypatch, parts) -> Path:
@@ -152,6 +157,11 @@ def test_obsolete_runs_are_found_and_only_their_unclaimed_outputs_removed(tmp_pa
         "records/03_x.json", "records/03_x.old.json", "tables/old.md", "tables/whole.md"]
     assert (root / "tables" / "shared.md").exists()  # part a wrote it too
     assert rg.obsolete([nb], jobs, root) == []
+    # a rerun of part a first removes what its last run wrote, but for what b also lists
+    (root / "manifest" / "03_x.b.json").write_text(json.dumps({"outputs": {"tables/b.md": {}, "tables/a.md": {}}}))
+    assert rg.clear_previous_outputs(jobs[0], root) == [root / "tables" / "shared.md"]
+    assert (root / "tables" / "a.md").exists() and (root / "manifest" / "03_x.a.json").exists()
+    assert rg.clear_previous_outputs(rg._make_job(nb, "smoke", root, "new", {"part": "new"}), root) == []
 
 
 def test_the_default_chapter_6_run_is_four_jobs_with_their_own_records(tmp_path):

@@ -43,7 +43,8 @@ include their committed records, :func:`inputs`); ``--only`` of a pooling part w
 parts would run, without them, is refused. A run that is no job any more (a part renamed or
 removed, a notebook split differently) leaves outputs that the report would count beside the
 current ones: once a run of its notebook succeeds, they are removed (:func:`remove_obsolete`), and
-``--dry-run`` names them.
+``--dry-run`` names them. Likewise a job's rerun starts by removing its previous run's outputs
+(:func:`clear_previous_outputs`), so none that it no longer writes outlives it.
 
 At once. ``--jobs N`` (``workers``) runs up to N jobs side by side, each in a worker process of
 its own (:func:`_run_at_once`), with ``OMP_NUM_THREADS`` threads per kernel; the jobs are
@@ -672,10 +673,28 @@ class _Run:
               + self.left(), flush=True)
 
 
+def clear_previous_outputs(job: Job, root: Path) -> list[Path]:
+    """Remove the outputs of ``job``'s previous run (its manifest) that no other run's manifest
+    lists, and return them: the rerun writes its own, and one it no longer writes (a part that
+    trained rows and now only pools them) must not outlive it in the results."""
+    mine = root / "manifest" / f"{job.name}.json"
+    outputs = set(_read_record(mine).get("outputs", {}))
+    if not outputs:
+        return []
+    for other in (root / "manifest").glob("*.json"):
+        if other != mine:
+            outputs -= set(_read_record(other).get("outputs", {}))
+    removed = [root / rel for rel in sorted(outputs) if (root / rel).is_file()]
+    for path in removed:
+        path.unlink()
+    return removed
+
+
 def _run_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
     """Execute one job and write its records; returns its wall time in seconds."""
     # No record while it runs: a kill now must not leave the previous run looking complete.
     atomic_write_bytes(job.state, json.dumps({"fingerprint": None, "seconds": run.estimate.get(job.name)}).encode())
+    clear_previous_outputs(job, run.root)
     # Paths go in relative to the kernel's working folder (the notebook's): the executed
     # notebook is a record that moves between machines, so no absolute path of this one.
     params = {**job.params, "profile": run.profile, "results_base": _relative(run.base, job.nb.parent),
