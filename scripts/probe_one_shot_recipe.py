@@ -115,6 +115,14 @@ Measured at 2550564 plus ``trunk: resnet18_small_input`` (the 3x3 stride-1 stem 
 untrained (epochs 0, schedule none) 32.8 +- 1.3 (32.6 / 33.2 / 31.1 / 35.1 / 32.2 / 33.0, 82 s), one epoch
 28.3 +- 2.9 (28.3 / 30.9 / 26.5 / 23.6 / 29.3 / 31.2, 101 s), against the standard stem's 37.4 and 40.0:
 keeping the 32 px image's resolution through the stages loses more of what the pixels hold, not less.
+
+Measured at ffb6233, one thread beside two training jobs, the thesis's input size for the ImageNet
+stand-in: ``--recipe "{name: lite0 imagenet 224px 0 ep, trunk: efficientnet_lite0, weights_path: imagenet,
+image_size: 224, epochs: 0, schedule: none}" --val-classes 20 --draws 0 1 2 3 4 5`` (3 train, untrained
+projection head, batch norm recomputed): 30.0 +- 2.9 (32.5 / 31.6 / 27.8 / 25.8 / 29.3 / 33.3, 950 s),
+against the pixels' 55.0 and the untrained random ResNet-18's 37.4 at 32 px: ImageNet features at 224 px
+do not hold what the pixels hold either, so the input size is not what the thesis's pretrained trunk had
+and ours lacks.
 """
 import argparse
 import dataclasses
