@@ -384,17 +384,19 @@ def obsolete(nbs: list[Path], jobs: list[Job], root: Path) -> list[str]:
     return sorted(found - current)
 
 
+def _outputs(manifest: Path) -> set[str]:
+    """The outputs (paths relative to the results root) that a run's manifest lists; none without one."""
+    return set(_read_record(manifest).get("outputs", {}))
+
+
 def remove_obsolete(names: list[str], jobs: list[Job], root: Path) -> list[Path]:
     """Delete what the runs ``names`` (:func:`obsolete`) wrote: the outputs their manifests list
     that no current job's manifest lists too, their executed notebooks, manifests and records.
     Returns the paths removed."""
-    claimed = set()
-    for job in jobs:
-        claimed |= set(_read_record(root / "manifest" / f"{job.name}.json").get("outputs", {}))
+    claimed = set().union(*(_outputs(root / "manifest" / f"{job.name}.json") for job in jobs))
     removed = []
     for name in names:
-        outputs = _read_record(root / "manifest" / f"{name}.json").get("outputs", {})
-        paths = [root / rel for rel in outputs if rel not in claimed]
+        paths = [root / rel for rel in sorted(_outputs(root / "manifest" / f"{name}.json") - claimed)]
         paths += [root / "notebooks" / f"{name}.ipynb", root / "notebooks" / f"{name}.html",
                   root / "manifest" / f"{name}.json", root / "records" / f"{name}.json", root / ".state" / f"{name}.json"]
         for path in paths:
@@ -678,12 +680,12 @@ def clear_previous_outputs(job: Job, root: Path) -> list[Path]:
     lists, and return them: the rerun writes its own, and one it no longer writes (a part that
     trained rows and now only pools them) must not outlive it in the results."""
     mine = root / "manifest" / f"{job.name}.json"
-    outputs = set(_read_record(mine).get("outputs", {}))
+    outputs = _outputs(mine)
     if not outputs:
         return []
     for other in (root / "manifest").glob("*.json"):
         if other != mine:
-            outputs -= set(_read_record(other).get("outputs", {}))
+            outputs -= _outputs(other)
     removed = [root / rel for rel in sorted(outputs) if (root / rel).is_file()]
     for path in removed:
         path.unlink()
