@@ -76,6 +76,23 @@ def test_real_examples_load_and_estimates_land_near_the_hand(examples):
         assert np.linalg.norm(seq.camera_pose[:3, 3] - body[:3, 3]) < 0.2
 
 
+def test_the_recording_clock_is_kept_in_header_stamp_order(examples, tmp_path):
+    # %time (column 0) is when the message was recorded, not the header stamp (column 2)
+    tf = S.read_tf_csv(examples / "circle_2018-08-23-17-55-04.csv")
+    hand = tf["world->hand"]
+    assert hand.extra["receive_stamps_ns"][0] == 1535039704829299937  # the first hand row's %time
+    lag = hand.extra["receive_stamps"] - hand.extra["stamps"]
+    assert len(lag) == hand.n_frames and 0.078 < np.median(lag) < 0.079
+    # rows out of header order: the recording times follow their rows, not the file order
+    base = 1_500_000_000_000_000_000
+    row = lambda stamp, recorded, x: ",".join(map(str, [recorded, 0, stamp, "world", "hand", x, 0, 1, 0, 0, 0, 1]))
+    path = write_tf(tmp_path / "seq.csv", [row(base + 20, base + 95, 0.2), row(base, base + 90, 0.0), row(base + 10, base + 99, 0.1)])
+    hand = S.read_tf_csv(path)["world->hand"]
+    assert hand.extra["stamps_ns"].tolist() == [base, base + 10, base + 20]
+    assert hand.extra["receive_stamps_ns"].tolist() == [base + 90, base + 99, base + 95]
+    np.testing.assert_allclose(hand.data[:, 0], [0.0, 0.1, 0.2])
+
+
 def test_camera_chain_composes_in_order(tmp_path):
     tf = S.read_tf_csv(minimal_tf(tmp_path / "seq.csv"))
     cam = S.camera_to_world(tf)

@@ -51,7 +51,8 @@ def test_a_spec_refuses_unknown_inputs_and_mechanisms():
 def _crop(sample, seconds):
     st = sample.extra["stamps"]
     keep = st <= st[0] + seconds
-    return sample.with_data(sample.data[keep], extra={**sample.extra, "stamps": st[keep]})
+    extra = {k: v[keep] for k, v in sample.extra.items() if k in ("stamps", "stamps_ns", "receive_stamps", "receive_stamps_ns")}
+    return sample.with_data(sample.data[keep], extra={**sample.extra, **extra})
 
 
 def test_run_on_a_short_real_sequence_gives_result_cells_in_metres(real_dataset, tmp_path):
@@ -115,3 +116,43 @@ def test_table_7_2_from_a_full_tree_has_every_column(tmp_path):
     assert cells[("Circle", "Avg. Length in s")].value == pytest.approx(7.0)
     assert cells[("Circle", "Total Length in m")].value == pytest.approx(21.0 / 60) and \
         cells[("Circle", "Total Length in m")].unit == "min"
+
+
+def test_the_clock_table_scores_the_same_end_effector_on_the_hand_s_recording_clock():
+    """A hand moving 0.5 m/s along x, recorded 80 ms after its header stamps, and a robot that is
+    exactly at the hand at every header stamp: 0 m on the header clock, 0.5 x 0.08 = 0.04 m on the
+    recording clock (each end-effector stamp meets the pose of 8 frames, 80 ms, earlier)."""
+    from thesis_lib.metrics.trajectory import Trajectory, evaluate
+    from thesis_lib.sim.imitation import Imitation
+
+    n, dt, lag = 200, 0.01, 0.08
+    stamps_ns = 1_535_000_000_000_000_000 + np.arange(n) * 10_000_000
+    t = np.arange(n) * dt
+    pose = np.column_stack([0.5 * t, np.zeros(n), np.ones(n), np.zeros((n, 3)), np.ones(n)])
+    received_ns = stamps_ns + 80_000_000
+    hand = S.trajectory_sample("test", "world->hand", stamps_ns, pose, receive_stamps=received_ns / 1e9,
+                               receive_stamps_ns=received_ns)
+    seq = S.SimitateSequence("heart_2018-08-23-18-02-06", "heart", hand, None, np.eye(4), {"world->hand": hand})
+    stamps = hand.extra["stamps"]
+    im = Imitation(stamps, pose[:, :3], pose[:, :3], np.zeros(n), np.ones(n, int), np.zeros(n, bool), np.zeros((n, 1)))
+    gt = Trajectory.from_positions(stamps, pose[:, :3], name="hand")
+    ape = {"none": evaluate(gt, Trajectory.from_positions(stamps, pose[:, :3], name="ee"), alignment="none", max_dt=0.02)}
+    outcomes = [X.Outcome(spec, seq, {"imitation": im, "ape": ape}, None)
+                for spec in X.row_specs([seq.name], ["TIAGo"], variants={"KP": ("converged",), "GT": ("single_call", "converged")})]
+    header, rows = X.clock_table(outcomes, THESIS["7.3"])
+    # only the thesis-named rows: KP (converged) and GT (one IK call per frame)
+    assert [r[0] for r in rows] == ["Heart, TIAGo KP", "Heart, TIAGo GT"]
+    row = dict(zip(header, rows[1]))
+    assert row["clock offset s"] == pytest.approx(lag)
+    assert row["Mean"] == pytest.approx(0.0, abs=1e-12)
+    # every pose 8 frames back is 0.04 m away; the first stamps meet the first recorded pose within
+    # max_dt, a little nearer
+    assert row["Max (recorded)"] == pytest.approx(0.5 * lag)
+    assert row["Mean (recorded)"] == pytest.approx(0.5 * lag, rel=0.01) and row["RMSE (recorded)"] == pytest.approx(0.5 * lag, rel=0.01)
+    assert row["thesis row"] == "Heart, TIAGo GT" and row["thesis Mean"] == THESIS["7.3"].cell("Heart, TIAGo GT", "Mean")
+    # a hand without a recording clock (the synthetic stand-in) keeps its row, with None there
+    bare = S.trajectory_sample("test", "world->hand", stamps_ns, pose)
+    seq2 = replace(seq, hand=bare)
+    header, rows = X.clock_table([replace(o, sequence=seq2) for o in outcomes], THESIS["7.3"])
+    row = dict(zip(header, rows[1]))
+    assert row["clock offset s"] is None and row["Mean (recorded)"] is None and row["Mean"] == pytest.approx(0.0, abs=1e-12)

@@ -7,7 +7,11 @@ Formats (verified on the five published basic-motion examples, see the data's SO
   header stamp (ns), ``frame_id``, ``child_frame_id``, translation x y z (m), rotation x y z w.
   Rows interleave frame pairs; :func:`read_tf_csv` splits them into one timestamped
   :class:`~thesis_lib.data.sample.Sample` per (parent, child) pair, stamps from the header, in
-  seconds. Leading ``/`` of tf frame names (``/kinect2_mocap``) are dropped.
+  seconds. Leading ``/`` of tf frame names (``/kinect2_mocap``) are dropped. The file holds a
+  second clock, ``%time``, when the message was recorded (``rostopic echo -b`` prints a bag's
+  receive time): on the examples it runs 78-85 ms behind the hand's header stamps; it is kept as
+  ``receive_stamps`` (Table 7.3's GT
+  rows, :func:`thesis_lib.experiments.simitate.clock_table`).
 * ``<sequence>.pkl`` is a Python-2 pickle ``{'baseline_trajectory': N x 4 [stamp_ns, x, y, z]}``,
   the keypoint baseline of Sec. 7.4.3 (OpenPose right wrist projected with depth) in the camera's
   optical frame. Read only through :mod:`thesis_lib.data.safe_pickle`.
@@ -73,8 +77,9 @@ def read_tf_csv(path: str | Path) -> dict[str, Sample]:
 
     Each Sample has ``data`` T x 7 (x, y, z, qx, qy, qz, qw; metres, unit quaternion in ROS
     x-y-z-w order) with ``axes=("frame", "channel")``, ``modality="mocap"`` and
-    ``extra = {"stamps": seconds (T,), "stamps_ns": int64 (T,), "parent", "child", "name"}``,
-    rows in the order of the header stamps. Raises DatasetFormatError for a wrong header,
+    ``extra = {"stamps": seconds (T,), "stamps_ns": int64 (T,), "receive_stamps": seconds (T,),
+    "receive_stamps_ns": int64 (T,), "parent", "child", "name"}`` (``receive_*``: the ``%time``
+    column), rows in the order of the header stamps. Raises DatasetFormatError for a wrong header,
     a short row, non-numeric or non-finite values, or a zero quaternion.
     """
     path = Path(path)
@@ -96,24 +101,26 @@ def read_tf_csv(path: str | Path) -> dict[str, Sample]:
         if len(row) != len(TF_HEADER):
             raise DatasetFormatError(path, f"line {lineno}", f"{len(row)} fields, expected {len(TF_HEADER)}")
         try:
-            stamp = int(row[2])
+            stamp, received = int(row[2]), int(row[0])
             values = [float(v) for v in row[5:12]]
         except ValueError as e:
             raise DatasetFormatError(path, f"line {lineno}", f"non-numeric field ({e})") from None
         require_finite(path, np.asarray(values), f"line {lineno}", (TF_HEADER[5:12],))
         if np.linalg.norm(values[3:]) < 1e-9:
             raise DatasetFormatError(path, f"line {lineno}", "zero quaternion")
-        groups.setdefault(pair_key(row[3], row[4]), []).append((stamp, values))
+        groups.setdefault(pair_key(row[3], row[4]), []).append((stamp, received, values))
     if not groups:
         raise DatasetFormatError(path, "line 2", "no transforms")
     out = {}
     for key, items in groups.items():
-        stamps_ns = np.array([s for s, _ in items], dtype=np.int64)
+        stamps_ns = np.array([s for s, _, _ in items], dtype=np.int64)
         order = np.argsort(stamps_ns, kind="stable")
         stamps_ns = stamps_ns[order]
-        data = np.array([v for _, v in items], dtype=np.float64)[order]
+        received_ns = np.array([r for _, r, _ in items], dtype=np.int64)[order]
+        data = np.array([v for _, _, v in items], dtype=np.float64)[order]
         data[:, 3:] /= np.linalg.norm(data[:, 3:], axis=1, keepdims=True)
-        out[key] = trajectory_sample(path, key, stamps_ns, data)
+        out[key] = trajectory_sample(path, key, stamps_ns, data, receive_stamps=received_ns.astype(np.float64) / 1e9,
+                                     receive_stamps_ns=received_ns)
     return out
 
 

@@ -365,6 +365,45 @@ def thesis_comparison(outcomes: Iterable[Outcome], thesis_table) -> tuple[list[s
     return header, rows
 
 
+def clock_table(outcomes: Iterable[Outcome], thesis_table, max_dt: float = 0.02) -> tuple[list[str], list[list]]:
+    """The thesis-named rows (:func:`thesis_ik`) scored against the hand on its two clocks.
+
+    A ``/tf`` dump stamps each hand pose twice: the message header (the mocap's time, which the
+    rows, the keypoint estimate and the published loader use) and ``%time``, when it was recorded
+    (``receive_stamps`` of :func:`thesis_lib.data.simitate.read_tf_csv`), 78-85 ms later on the
+    examples. Per row: the median offset of the two clocks (s), the Table 7.3 error (m, no
+    alignment) against the hand on its header stamps (the row's cells), the same end effector
+    against the hand on the recording clock, and the thesis's row. A hand without a recording clock
+    (the synthetic stand-in) gets None there.
+    """
+    from ..metrics.trajectory import Trajectory, evaluate
+
+    header = ["row", "clock offset s", "Mean", "RMSE", "Mean (recorded)", "Max (recorded)", "RMSE (recorded)",
+              "thesis row", "thesis Mean", "thesis Max", "thesis RMSE"]
+    names = set(thesis_table.row_names)
+    rows = []
+    for o in outcomes:
+        if o.spec.ik != thesis_ik(o.spec.input):
+            continue
+        hand, im = o.sequence.hand, o.result["imitation"]
+        st = _stats(o, "none")
+        recorded = [None] * 4
+        if "receive_stamps" in hand.extra:
+            if len(hand.extra["receive_stamps"]) != hand.n_frames:
+                raise ValueError(f"{o.sequence.name}: {len(hand.extra['receive_stamps'])} recording times for "
+                                 f"{hand.n_frames} hand poses (a crop must cut receive_stamps too)")
+            gt = Trajectory.from_positions(hand.extra["receive_stamps"], hand.data[:, :3], name="hand (recorded)")
+            ee = Trajectory.from_positions(im.stamps, im.ee_positions, name="end effector")
+            t = evaluate(gt, ee, alignment="none", max_dt=max_dt, metrics=("ape",))["ape"]["translation"]
+            offset = float(np.median(hand.extra["receive_stamps"] - hand.extra["stamps"]))
+            recorded = [offset, float(t["mean"]), float(t["max"]), float(t["rmse"])]
+        ref = o.spec.thesis_row
+        thesis = [thesis_table.cell(ref, c) for c in ("Mean", "Max", "RMSE")] if ref in names else [None] * 3
+        rows.append([o.spec.row, recorded[0], float(st["mean"]), float(st["rmse"])] + recorded[1:]
+                    + [ref if ref in names else None] + thesis)
+    return header, rows
+
+
 # -- the effect metric on a place task (Sec. 7.4.1, synthetic scenes) -------------------------
 
 EFFECT_KEYS = ("ape_translation_m", "ape_rotation_rad", "rpe_translation_mean_m", "rpe_rotation_mean_rad",
@@ -399,5 +438,5 @@ def sequence_skips(skipped: Iterable) -> list[str]:
 __all__ = ["ImitationSpec", "ImitationConfig", "Outcome", "INPUTS", "IK_MECHANISMS", "IK_LABELS", "ERROR_COLUMNS",
            "motion_label", "load_sequences", "sequence_table", "keypoint_error_table", "example_records",
            "sequence_records", "overview_cells", "available_ik_mechanisms", "thesis_ik", "row_name", "row_specs",
-           "execute", "cells", "run", "alignment_table", "residual_table", "thesis_comparison", "effect_table",
+           "execute", "cells", "run", "alignment_table", "residual_table", "thesis_comparison", "clock_table", "effect_table",
            "sequence_skips"]
