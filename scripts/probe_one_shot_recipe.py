@@ -10,6 +10,11 @@ draws, each draw's accuracy, seconds).
     python scripts/probe_one_shot_recipe.py --recipe '{name: lite0 lr1e-4, trunk: efficientnet_lite0,
         weights_path: imagenet, image_size: 64, epochs: 20, lr: 0.0001}' --modality inertial --val-classes 16
 
+A recipe's ``metric_loss``, ``miner``, ``alpha`` and ``beta`` go to the spec (``OneShotSpec``), where
+the library takes them: as recipe fields, ``one_shot.spec_config`` replaced them with SL-DML's own
+(triplet loss, multi-similarity miner, 0.5 / 0.5), silently, until the commit that routes them here
+(none of the measurements below set them).
+
 Validation only: the recipe it points to still has to be put to notebook 04's search, whose table
 the default's training parts carry (a test checks them against it).
 
@@ -180,6 +185,7 @@ if args.fused_per_sensor:
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
+SPEC_LOSS_FIELDS = ("metric_loss", "miner", "alpha", "beta")
 recipes = []
 for item in args.recipe or [r["name"] for r in p["recipes"]]:
     entry = named.get(item)
@@ -192,7 +198,11 @@ for item in args.recipe or [r["name"] for r in p["recipes"]]:
             f.name for f in dataclasses.fields(MetricLearningConfig)}
         if unknown:
             raise SystemExit(f"--recipe {entry['name']!r}: unknown field(s) {sorted(unknown)}")
-    recipes.append(dml.Recipe.from_params(entry))
+    # the method's loss settings are the spec's (one_shot.spec_config applies RECIPES[method] over
+    # the recipe's fields): passed as a recipe field they would be silently replaced
+    entry = dict(entry)
+    overrides = {k: entry.pop(k) for k in SPEC_LOSS_FIELDS if k in entry}
+    recipes.append((dml.Recipe.from_params(entry), overrides))
 
 # the notebook's base settings (its setup cell), from the parameters
 trunk, weights, normalize = dml.trunk_from(p["trunk"], p["weights_path"])
@@ -205,18 +215,19 @@ settings = dml.RunSettings(config, image_size=p["image_size"], val_classes=p["va
                            fused_scaling=p["fused_scaling"],
                            inertial_scaling=args.inertial_scaling or p["inertial_scaling"])
 utd = registry.open_dataset("utd_mhad", None, require_real=True, seed=p["seed"])
-spec = dataclasses.replace(dml.search_spec(), modality=args.modality)
+base_spec = dataclasses.replace(dml.search_spec(), modality=args.modality)
 val_classes = args.val_classes or p["search_val_classes"]
 draws = args.draws or p["search_draws"]
 bank = dml.ImageBank(utd)
 # --thigh-held-out: the auxiliary set's thigh actions in every draw, as one_shot.inertial_scaling_search
-always = [c for c in dml.split_for(spec, utd).auxiliary_classes
+always = [c for c in dml.split_for(base_spec, utd).auxiliary_classes
           if c in protocols.PLACEMENT_CLASSES["thigh"]] if args.thigh_held_out else []
-for recipe in recipes:
+for recipe, overrides in recipes:
+    spec = dataclasses.replace(base_spec, **overrides)
     t0 = time.perf_counter()
     res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank,
                             always_held_out=always)[0]
-    print(json.dumps({"recipe": recipe.name, "modality": args.modality, "train_classes": 23 - val_classes,
+    print(json.dumps({"recipe": recipe.name, "loss": overrides, "modality": args.modality, "train_classes": 23 - val_classes,
                       "val_classes": val_classes, "draws": list(draws), "mean": round(100 * res.mean, 1),
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
