@@ -318,6 +318,11 @@ def test_a_pooling_part_runs_after_its_parts_and_again_when_one_of_them_reruns(t
     assert runs() == {"a": 2, "b": 1, "pooled": 2}
     rg.regenerate("smoke", only=["01"], base=base, notebook_dir=nbdir, progress=False)
     assert runs() == {"a": 2, "b": 2, "pooled": 3}
+    # what the forced rerun above relies on: two runs never leave the same record, even with the
+    # same inputs and the same wall time (two quick runs can share it to the 0.1 s recorded)
+    job_a = rg._make_job(nb, "smoke", root, "a", parts["a"])
+    first = rg.write_record(job_a, None, 3.0).read_bytes()
+    assert rg.write_record(job_a, None, 3.0).read_bytes() != first
 
 
 def test_only_selects_by_name_or_number(tmp_path):
@@ -773,3 +778,12 @@ def test_jobs_in_bf16_are_warned_about_where_the_cpu_only_emulates_it(tmp_path, 
     out = capsys.readouterr().out.splitlines()
     assert out[-2].startswith("2 of 3 would run")
     assert out[-1].startswith("warning: 03_x.a train under precision bf16-mixed, but this CPU (AVX2)")
+
+
+def test_parts_that_ran_over_the_default_budget_are_named_longest_first():
+    note = rg.over_budget("default", {"02_x.a": 3700.0, "03_x.b": 6500.0, "04_x": 120.0, "05_x": None})
+    assert note.startswith("note: 2 part(s) last ran longer than the 1h00m a default part may take: "
+                           "03_x.b (1h48m), 02_x.a (1h01m).")
+    assert "04_x" not in note and "05_x" not in note
+    assert rg.over_budget("default", {"04_x": 3600.0}) is None  # at the budget is within it
+    assert rg.over_budget("smoke", {"03_x.b": 6500.0}) is None  # only the default profile has the hour

@@ -67,6 +67,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import datetime
 import hashlib
 import json
 import os
@@ -263,9 +264,10 @@ def _input_files(job: Job, root: Path) -> list[tuple[str, bytes]] | None:
 
 
 def pooled_records(job: Job, root: Path) -> dict[str, dict]:
-    """Job name -> the committed record (inputs and wall time) of each part ``job`` pools; {} for
-    one that pools none. Each run of a pooled part rewrites its record, its wall time at least,
-    so a pooling part is stale after any rerun of a part it reads, forced or not."""
+    """Job name -> the committed record (inputs, wall time, when it finished) of each part ``job``
+    pools; {} for one that pools none. Each run of a pooled part rewrites its record with another
+    finishing time (the wall time alone, to 0.1 s, repeats between two quick runs), so a pooling
+    part is stale after any rerun of a part it reads, forced or not."""
     return {name: _read_record(root / "records" / f"{name}.json") for name in job.after}
 
 
@@ -449,6 +451,25 @@ def bf16_warning(params: dict[str, dict]) -> str | None:
             "native bf16, so oneDNN emulates it: about 11x slower than fp32 (`python -m thesis_lib benchmark gcn` "
             "measures it here), and their time estimates assume native bf16. Run them where that benchmark's "
             "cpu.native_bf16 is true, or with precision: 32-true (other digits; README).")
+
+
+#: The wall time a part of the default profile may take (CONTRIBUTING: "about an hour"), so that a
+#: researcher can regenerate any one of them within a working session.
+PART_BUDGET_S = {"default": 3600.0}
+
+
+def over_budget(profile: str, seconds: dict[str, float | None]) -> str | None:
+    """A note naming the jobs (``seconds``: job name -> last recorded wall time) whose last run took
+    longer than ``profile``'s part budget (:data:`PART_BUDGET_S`; none for other profiles)."""
+    budget = PART_BUDGET_S.get(profile)
+    if budget is None:
+        return None
+    over = {name: t for name, t in seconds.items() if t is not None and t > budget}
+    if not over:
+        return None
+    listed = ", ".join(f"{name} ({duration(t)})" for name, t in sorted(over.items(), key=lambda kv: -kv[1]))
+    return (f"note: {len(over)} part(s) last ran longer than the {duration(budget)} a {profile} part may take: "
+            f"{listed}. Splitting such a part (CONTRIBUTING, parts) lets each be regenerated within a session.")
 
 
 def check_data(jobs: list[Job], data_root: Path | None, given: str | None = None) -> None:
@@ -769,10 +790,12 @@ def _run_at_once(run: _Run, todo: list[Job], threads: int | None = None) -> None
 
 
 def write_record(job: Job, digests: dict[str, str] | None, seconds: float | None) -> Path:
-    """Write ``job``'s committed record (:func:`portable_inputs` of ``digests``, the wall time)."""
+    """Write ``job``'s committed record (:func:`portable_inputs` of ``digests``, the wall time, and
+    when it was written, so that no two runs leave the same record: a pooling part reads it)."""
     job.record.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps({"job": job.name, "seconds": seconds, "inputs": portable_inputs(digests)}, indent=1,
-                      sort_keys=True) + "\n"
+    finished = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="microseconds")
+    text = json.dumps({"job": job.name, "seconds": seconds, "finished": finished,
+                       "inputs": portable_inputs(digests)}, indent=1, sort_keys=True) + "\n"
     atomic_write_bytes(job.record, text.encode())
     return job.record
 
@@ -878,6 +901,9 @@ def run(args: argparse.Namespace) -> int:
         warning = bf16_warning({s.name: s.params for s in stale})
         if warning:
             print(warning)
+        long = over_budget(args.profile, {s.name: s.seconds for s in found})
+        if long:
+            print(long)
         return 0
     try:
         regenerate(args.profile, args.only, args.results_base, args.data_root, args.force, not args.no_progress,
