@@ -10,6 +10,22 @@ draws, each draw's accuracy, seconds).
     python scripts/probe_one_shot_recipe.py --recipe '{name: lite0 lr1e-4, trunk: efficientnet_lite0,
         weights_path: imagenet, image_size: 64, epochs: 20, lr: 0.0001}' --modality inertial --val-classes 16
 
+``--trunk-features`` scores every run twice, on its embedding and on its trunk's pooled features (the
+input of the two-layer perceptron), from the same training. Measured at the commit that adds it
+(notebook 04's recipe, ResNet-18 random 32 px, inertial images 64 px per sensor; draws 0-5, one thread;
+embedding -> trunk features, one-shot accuracy %, and the paired per-draw differences):
+- skeleton, 3 train / 20 held out: 1 epoch 40.7 -> 49.3 (+3.9 to +12.0), 3 epochs 37.6 -> 46.4, 10
+  epochs 37.5 -> 46.7; 7 train: 1 epoch 49.1 -> 55.6 (+2.2 to +11.7), 3 epochs 43.4 -> 52.6, 10
+  epochs 42.4 -> 49.2; 11 train: 3 epochs 54.5 -> 59.3, 10 epochs 58.0 -> 63.3; 15 train (the
+  search's regime): 10 epochs 72.2 -> 75.7 (0.0 to +6.1);
+- inertial, 3 train, 1 epoch 28.7 -> 38.9; 7 train, 1 epoch 34.4 -> 44.7; 15 train, 10 epochs 58.4
+  -> 61.8 (one draw -0.4);
+- fused, 3 train, 10 epochs 28.7 -> 37.9; 15 train, 10 epochs 73.2 -> 76.3 (one draw -2.8).
+The trunk features lead in every setting, by 3-10 pp in the mean and on 60 of the 63 draws compared
+(the other three -2.8 to 0.0), most where few classes train: the perceptron that the metric loss shapes
+on the auxiliary classes discards what separates unseen ones, as SimCLR (Chen et al. 2020) found for
+its projection head. Notebook 04's ``evaluate_on`` makes this choice.
+
 A recipe's ``metric_loss``, ``miner``, ``alpha`` and ``beta`` go to the spec (``OneShotSpec``), where
 the library takes them: as recipe fields, ``one_shot.spec_config`` replaced them with SL-DML's own
 (triplet loss, multi-similarity miner, 0.5 / 0.5), silently, until the commit that routes them here
@@ -134,6 +150,7 @@ import dataclasses
 import json
 import time
 
+import numpy as np
 import torch
 import yaml
 
@@ -163,6 +180,9 @@ ap.add_argument("--thigh-held-out", action="store_true",
 ap.add_argument("--fused-per-sensor", action="store_true",
                 help="fused images: the IMU part scaled per sensor before the fused scaling (an ablation; the "
                      "library's fused images keep the IMU part as one block)")
+ap.add_argument("--trunk-features", action="store_true",
+                help="also score every run's trunk features (the pooled trunk output, before the two-layer "
+                     "perceptron to the embedding) with the same 1-NN: a paired comparison from the same training")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
@@ -182,6 +202,29 @@ if args.fused_per_sensor:
         return fuse_samples(scale_parts(parts, fused_scaling), length="min")
 
     dml.modality_sample = fused_per_sensor  # ImageBank renders through the module's name
+
+trunk_accuracies: list[float] = []  # --trunk-features: per run, the 1-NN accuracy on the trunk's features
+if args.trunk_features:
+    import lightning as L
+    from torch import nn
+
+    from thesis_lib.metrics.one_shot import one_shot_evaluate
+    from thesis_lib.training.metric_learning import build_embedder, embed, fit_and_evaluate
+
+    def fit_spec_and_trunk(spec, images, labels, split, config, *, eval_images=None, val_split=None,
+                           keep_embeddings=False):
+        """As one_shot.fit_spec, then the trained trunk's features of the same queries and references."""
+        L.seed_everything(config.seed, workers=True, verbose=False)
+        model = build_embedder(config, len(split.auxiliary_classes))
+        run_ = fit_and_evaluate(images, labels, split, config, eval_images=eval_images, val_split=val_split, model=model)
+        features = nn.Sequential(model.trunk, nn.Flatten())
+        q, r = (embed(features, images, idx, image_size=config.image_size, normalize=config.normalize)
+                for idx in (split.queries, split.references))
+        trunk_accuracies.append(one_shot_evaluate(q, labels[split.queries], r, labels[split.references],
+                                                  normalize=config.normalize_embeddings).accuracy)
+        return run_, None
+
+    dml.fit_spec = fit_spec_and_trunk  # recipe_search trains through the module's name
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
@@ -225,6 +268,7 @@ always = [c for c in dml.split_for(base_spec, utd).auxiliary_classes
 for recipe, overrides in recipes:
     spec = dataclasses.replace(base_spec, **overrides)
     t0 = time.perf_counter()
+    trunk_accuracies.clear()
     res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank,
                             always_held_out=always)[0]
     print(json.dumps({"recipe": recipe.name, "loss": overrides, "modality": args.modality, "train_classes": 23 - val_classes,
@@ -232,4 +276,7 @@ for recipe, overrides in recipes:
                       "std": round(100 * res.std, 1), "per_draw": [round(100 * a, 1) for a in res.accuracies],
                       "chance": round(100 / val_classes, 1), "seconds": round(time.perf_counter() - t0),
                       "threads": args.threads, "inertial_scaling": settings.inertial_scaling,
-                      "thigh_held_out": args.thigh_held_out, "fused_per_sensor": args.fused_per_sensor}), flush=True)
+                      "thigh_held_out": args.thigh_held_out, "fused_per_sensor": args.fused_per_sensor,
+                      **({"trunk_mean": round(100 * float(np.mean(trunk_accuracies)), 1),
+                          "trunk_per_draw": [round(100 * a, 1) for a in trunk_accuracies]} if args.trunk_features else {})}),
+          flush=True)

@@ -210,6 +210,7 @@ class OneShotDml(NotebookParams):
     selection: Literal["last", "val"]
     val_classes: int
     recalibrate_bn: bool
+    evaluate_on: Literal["embedding", "trunk"]  # what one-shot evaluation compares (MetricLearningConfig)
     utd_per_class: int | None
     ntu_scale: float
     ntu_per_class: int | None

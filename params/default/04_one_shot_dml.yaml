@@ -21,6 +21,12 @@ parts:
     epochs: 10
     epochs_search_sizes: []
     modality_search: false
+    # One-shot on the trunk's pooled features, not the embedding the perceptron maps them to: measured
+    # on held-out auxiliary classes (scripts/probe_one_shot_recipe.py --trunk-features, its docstring; the
+    # same runs scored both ways) ahead in every setting tried, skeleton, inertial and fused, 3 to 15
+    # training classes, by 3-10 pp (7 train, skeleton: 49.1 -> 55.6; 15 train: 72.2 -> 75.7). The
+    # search part keeps the thesis's embedding, so its choice of recipe stands as it was made.
+    evaluate_on: trunk
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
     # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
     # scaled per sensor, 1 up to 7 and 3 at 11; fused 10, and 3 at 11), every other run the recipe's 10

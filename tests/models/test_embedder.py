@@ -57,3 +57,16 @@ def test_local_trunk_weights(tmp_path):
     assert describe_trunk("resnet18", path) == "resnet18 (pretrained:resnet18.pth)"
     with pytest.raises(FileNotFoundError):
         Embedder(4, weights_path=tmp_path / "absent.pth")
+
+
+def test_the_trunk_representation_is_the_pooled_trunk_output_with_the_same_weights():
+    torch.manual_seed(0)
+    model = Embedder(5, trunk="resnet18").eval()
+    x = torch.rand(2, 3, 32, 32)
+    assert model.representation("embedding") is model
+    trunk = model.representation("trunk")
+    assert trunk(x).shape == (2, model.feature_size)
+    torch.testing.assert_close(trunk(x), model.trunk(x).flatten(1))
+    assert all(p is q for p, q in zip(trunk.parameters(), model.trunk.parameters()))  # a view, not a copy
+    with pytest.raises(ValueError, match="representation layer"):
+        model.representation("head")

@@ -8,7 +8,8 @@ from torch import nn
 from thesis_lib.data.one_shot import carve_validation_classes, class_split
 from thesis_lib.training.metric_learning import (MetricLearningConfig, MetricLearningDataModule, MetricLearningModule,
                                                  build_embedder, build_loss_and_miner,
-                                                 evaluate_split, fit_and_evaluate, m_per_class_sampler)
+                                                 evaluate_split, fit_and_evaluate, m_per_class_sampler,
+                                                 representation)
 
 N_CLASSES, PER_CLASS = 16, 24
 EVALUATION = (1, 4, 6, 9, 12, 14)
@@ -160,6 +161,23 @@ def test_selection_on_held_out_auxiliary_classes(stripes, tmp_path):
     leaky = class_split(y, s, t, fit.auxiliary_classes[:5], (EVALUATION[0],), name="leaky")
     with pytest.raises(ValueError, match="overlap"):
         fit_and_evaluate(images, y, fit, fast_config(selection="val"), val_split=leaky)
+
+
+def test_evaluation_on_the_trunk_features_scores_the_trained_trunk_output(stripes):
+    images, y, s, t, split = stripes
+    config = fast_config(max_epochs=1, evaluate_on="trunk")
+    torch.manual_seed(config.seed)
+    model = build_embedder(config, len(split.auxiliary_classes))
+    run = fit_and_evaluate(images, y, split, config, model=model)
+    # the same trained model's trunk output, scored by hand, is what the run reports
+    by_hand = evaluate_split(nn.Sequential(model.trunk, nn.Flatten(1)), images, y, split)
+    assert run.accuracy == by_hand.accuracy and run.result.n_queries == by_hand.n_queries
+    assert run.selection.endswith("one-shot on the trunk features")
+    assert fit_and_evaluate(images, y, split, fast_config(max_epochs=1)).selection == "final epoch (1)"
+    with pytest.raises(ValueError, match="evaluate_on"):
+        fast_config(evaluate_on="head")
+    with pytest.raises(ValueError, match="needs an Embedder"):
+        representation(nn.Linear(2, 2), "trunk")
 
 
 def test_mixed_precision_keeps_the_losses_in_fp32(stripes):

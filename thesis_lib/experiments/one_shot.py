@@ -603,7 +603,7 @@ def fit_spec(spec: OneShotSpec, images, labels, split: OneShotSplit, config: Met
     import lightning as L
 
     from ..models.embedder import describe_trunk
-    from ..training.metric_learning import build_embedder, embed, fit_and_evaluate
+    from ..training.metric_learning import build_embedder, embed, fit_and_evaluate, representation
 
     L.seed_everything(config.seed, workers=True, verbose=False)
     model = build_embedder(config, len(split.auxiliary_classes))
@@ -613,7 +613,8 @@ def fit_spec(spec: OneShotSpec, images, labels, split: OneShotSplit, config: Met
     emb = None
     if keep_embeddings:
         idx = np.concatenate([split.references, split.queries])
-        emb = embed(model, images if eval_images is None else eval_images, idx, image_size=config.image_size,
+        emb = embed(representation(model, config.evaluate_on), images if eval_images is None else eval_images, idx,
+                    image_size=config.image_size,
                     normalize=config.normalize)
     return run, emb
 

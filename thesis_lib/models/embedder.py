@@ -120,6 +120,19 @@ class Embedder(nn.Module):
             raise RuntimeError("this embedder has no classifier head (num_classes=None)")
         return self.classifier(embedding)
 
+    def representation(self, layer: str = "embedding") -> nn.Module:
+        """The module whose output one-shot evaluation compares: ``"embedding"`` (this embedder, the
+        thesis) or ``"trunk"`` (the pooled trunk features before the perceptron, sharing its weights)."""
+        if layer == "embedding":
+            return self
+        if layer == "trunk":
+            return nn.Sequential(self.trunk, nn.Flatten(1))
+        raise ValueError(f"representation layer must be one of {REPRESENTATION_LAYERS}, not {layer!r}")
+
+
+#: Where one-shot evaluation reads an :class:`Embedder`: its embedding (the thesis) or its trunk features.
+REPRESENTATION_LAYERS = ("embedding", "trunk")
+
 
 def describe_trunk(trunk: Trunk, weights_path: str | Path | None = None) -> str:
     """The trunk as written into results, e.g. ``"resnet18 (random)"``."""

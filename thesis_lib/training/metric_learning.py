@@ -51,7 +51,7 @@ from torch.utils.data import DataLoader
 
 from ..data.one_shot import OneShotSplit
 from ..metrics.one_shot import OneShotResult, one_shot_evaluate
-from ..models.embedder import Embedder, Trunk, describe_trunk
+from ..models.embedder import REPRESENTATION_LAYERS, Embedder, Trunk, describe_trunk
 from .classification import SignalImageDataset, _EpochRecorder, resolve_accelerator
 
 METRIC_LOSSES = ("multi_similarity", "triplet_margin")
@@ -87,6 +87,10 @@ class MetricLearningConfig:
     image_size: int | None = None  # resize (nearest) to this square size; None = as given
     normalize: bool = True  # ImageNet mean/std (torchvision trunks); False = [0, 1] as the public code
     normalize_embeddings: bool = True  # evaluation distance on L2-normalised embeddings
+    # what one-shot evaluation compares: "embedding" (the thesis) or "trunk", the pooled trunk features
+    # before the two-layer perceptron (a projection head can discard what the evaluation classes need;
+    # Chen et al. 2020, SimCLR, read their representation before it)
+    evaluate_on: str = "embedding"
     recalibrate_bn: bool = False  # recompute batch-norm statistics on the training images before evaluation
     gradient_clip_val: float | None = None
     precision: str = "auto"  # "auto": 16-mixed on GPU, 32-true on CPU
@@ -110,6 +114,8 @@ class MetricLearningConfig:
             raise ValueError("selection must be 'last' or 'val'")
         if self.batch_size % self.m_per_class:
             raise ValueError("batch_size must be a multiple of m_per_class")
+        if self.evaluate_on not in REPRESENTATION_LAYERS:
+            raise ValueError(f"evaluate_on must be one of {REPRESENTATION_LAYERS}, not {self.evaluate_on!r}")
 
     @classmethod
     def sl_dml(cls, **changes) -> "MetricLearningConfig":
@@ -231,7 +237,8 @@ class MetricLearningModule(L.LightningModule):
                  miner_epsilon: float = 0.05, triplet_margin: float = 0.1, triplet_miner_margin: float = 0.2,
                  alpha: float = 0.5, beta: float = 0.5, optimizer: str = "rmsprop", lr: float = 1e-6,
                  weight_decay: float = 0.0, momentum: float = 0.0, schedule: str = "none",
-                 val_references: Sequence[int] = (), normalize_embeddings: bool = True):
+                 val_references: Sequence[int] = (), normalize_embeddings: bool = True,
+                 evaluate_on: str = "embedding"):
         super().__init__()
         self.save_hyperparameters(ignore=["model", "val_references"])
         self.model = model
@@ -274,7 +281,7 @@ class MetricLearningModule(L.LightningModule):
 
     def validation_step(self, batch, batch_idx):
         x, y, idx = batch
-        self._val_parts.append((idx, y, self.model(x).float()))
+        self._val_parts.append((idx, y, representation(self.model, self.hparams.evaluate_on)(x).float()))
 
     def on_validation_epoch_end(self):
         if not self._val_parts:
@@ -313,6 +320,17 @@ class MetricLearningModule(L.LightningModule):
 
 
 # -- embedding and evaluation ----------------------------------------------------------------
+
+def representation(model: nn.Module, layer: str = "embedding") -> nn.Module:
+    """The module whose output one-shot evaluation compares (``MetricLearningConfig.evaluate_on``):
+    ``model`` itself for ``"embedding"``, else ``model.representation(layer)`` (an :class:`Embedder`'s)."""
+    if layer == "embedding":
+        return model
+    if not hasattr(model, "representation"):
+        raise ValueError(f"evaluate_on={layer!r} needs an Embedder (or a model with representation()), "
+                         f"not {type(model).__name__}")
+    return model.representation(layer)
+
 
 @torch.no_grad()
 def embed(model: nn.Module, images, indices, *, batch_size: int = 64, image_size: int | None = None,
@@ -416,7 +434,8 @@ def fit_and_evaluate(images, labels, split: OneShotSplit, config: MetricLearning
         triplet_margin=config.triplet_margin, triplet_miner_margin=config.triplet_miner_margin, alpha=config.alpha,
         beta=config.beta, optimizer=config.optimizer, lr=config.lr, weight_decay=config.weight_decay,
         momentum=config.momentum, schedule=config.schedule,
-        val_references=val_split.references if use_val else (), normalize_embeddings=config.normalize_embeddings)
+        val_references=val_split.references if use_val else (), normalize_embeddings=config.normalize_embeddings,
+        evaluate_on=config.evaluate_on)
     dm = MetricLearningDataModule(images, labels, split, val_split if use_val else None, batch_size=config.batch_size,
                                   m_per_class=config.m_per_class, num_workers=config.num_workers,
                                   image_size=config.image_size, normalize=config.normalize, augment=augment)
@@ -460,8 +479,11 @@ def fit_and_evaluate(images, labels, split: OneShotSplit, config: MetricLearning
 
         update_bn(dm.train_eval_dataloader(), module.model, device=module.device)
         selection += ", batch-norm statistics recomputed on the training images"
+    if config.evaluate_on != "embedding":
+        selection += f", one-shot on the {config.evaluate_on} features"
     # the one and only evaluation of the evaluation classes
-    result = evaluate_split(module.model, images if eval_images is None else eval_images, labels, split,
+    result = evaluate_split(representation(module.model, config.evaluate_on), images if eval_images is None else eval_images,
+                            labels, split,
                             batch_size=max(config.batch_size, 64), image_size=config.image_size,
                             normalize=config.normalize, normalize_embeddings=config.normalize_embeddings)
     run = OneShotRunResult(accuracy=result.accuracy, result=result, split=split.name, selection=selection,
