@@ -27,6 +27,11 @@ parts:
     # training classes, by 3-10 pp (7 train, skeleton: 49.1 -> 55.6; 15 train: 72.2 -> 75.7). The
     # search part keeps the thesis's embedding, so its choice of recipe stands as it was made.
     evaluate_on: trunk
+    # Inertial images at the recipe's 32 px, as the others: the modality part's size table on the trunk
+    # features measures 32 px 58.3 against 64 px 53.4 (draws 0-2), where on the embedding 64 px had led
+    # (60.9 against 47.5, the base's modality_image_size); the search part, which trains no inertial run,
+    # keeps the base's.
+    modality_image_size: {}
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
     # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
     # scaled per sensor, 1 up to 7 and 3 at 11; fused 10, and 3 at 11), every other run the recipe's 10
