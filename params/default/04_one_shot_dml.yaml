@@ -34,11 +34,13 @@ parts:
     modality_image_size: {}
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
     # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
-    # scaled per sensor, 1 up to 7 and 3 at 11; fused 10, and 3 at 11), every other run the recipe's 10
+    # scaled per sensor, 1 at 3 and 3 up to 11; fused 3 at 3 and 10 above), every other run the recipe's 10.
+    # Measured on the trunk features (evaluate_on); on the embedding it had been inertial 1 up to 7, fused
+    # 10 up to 7 and 3 at 11
     epochs_by_auxiliary:
       skeleton: {3: 1, 7: 1, 11: 10}
-      inertial: {3: 1, 7: 1, 11: 3}
-      fused: {3: 10, 7: 10, 11: 3}
+      inertial: {3: 1, 7: 3, 11: 3}
+      fused: {3: 3, 7: 10, 11: 10}
   # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
   modality: {<<: *train, tables: [], modality_search: true}  # 23 min
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
