@@ -21,8 +21,8 @@ embedding -> trunk features, one-shot accuracy %, and the paired per-draw differ
 - inertial, 3 train, 1 epoch 28.7 -> 38.9; 7 train, 1 epoch 34.4 -> 44.7; 15 train, 10 epochs 58.4
   -> 61.8 (one draw -0.4);
 - fused, 3 train, 10 epochs 28.7 -> 37.9; 15 train, 10 epochs 73.2 -> 76.3 (one draw -2.8).
-The trunk features lead in every setting, by 3-10 pp in the mean and on 60 of the 63 draws compared
-(the other three -2.8 to 0.0), most where few classes train: the perceptron that the metric loss shapes
+The trunk features lead in every setting, by 3-10 pp in the mean and on 80 of the 84 draws compared
+(the other four -2.8 to 0.0), most where few classes train: the perceptron that the metric loss shapes
 on the auxiliary classes discards what separates unseen ones, as SimCLR (Chen et al. 2020) found for
 its projection head. Notebook 04's ``evaluate_on`` makes this choice.
 
