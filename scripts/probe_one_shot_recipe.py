@@ -24,7 +24,11 @@ embedding -> trunk features, one-shot accuracy %, and the paired per-draw differ
 The trunk features lead in every setting, by 3-10 pp in the mean and on 80 of the 84 draws compared
 (the other four -2.8 to 0.0), most where few classes train: the perceptron that the metric loss shapes
 on the auxiliary classes discards what separates unseen ones, as SimCLR (Chen et al. 2020) found for
-its projection head. Notebook 04's ``evaluate_on`` makes this choice.
+its projection head. Notebook 04's ``evaluate_on`` makes this choice. The search's five candidates (15 train / 8 held out, the
+same machine, embedding -> trunk features): 3 epochs 69.3 -> 73.3, 10 epochs 72.2 -> 75.7, 20 epochs
+73.4 -> 76.4, 64 px 68.6 -> 71.0, Lite0 ImageNet 68.3 -> 74.8; on the trunk features the one-standard-
+error rule keeps the 10-epoch recipe (20 epochs lead by 0.7 +- 1.2), as on the embedding, so the
+search part need not move to the trunk features for its choice to hold.
 
 A recipe's ``metric_loss``, ``miner``, ``alpha`` and ``beta`` go to the spec (``OneShotSpec``), where
 the library takes them: as recipe fields, ``one_shot.spec_config`` replaced them with SL-DML's own

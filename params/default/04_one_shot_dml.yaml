@@ -25,7 +25,8 @@ parts:
     # on held-out auxiliary classes (scripts/probe_one_shot_recipe.py --trunk-features, its docstring; the
     # same runs scored both ways) ahead in every setting tried, skeleton, inertial and fused, 3 to 15
     # training classes, by 3-10 pp (7 train, skeleton: 49.1 -> 55.6; 15 train: 72.2 -> 75.7). The
-    # search part keeps the thesis's embedding, so its choice of recipe stands as it was made.
+    # search part keeps the thesis's embedding; scored on the trunk features its candidates give the same
+    # choice (the probe's docstring: 20 epochs lead the 10 by 0.7 +- 1.2, within one SE).
     evaluate_on: trunk
     # Inertial images at the recipe's 32 px, as the others: the modality part's size table on the trunk
     # features measures 32 px 58.3 against 64 px 53.4 (draws 0-2), where on the embedding 64 px had led
