@@ -210,22 +210,19 @@ if args.fused_per_sensor:
 trunk_accuracies: list[float] = []  # --trunk-features: per run, the 1-NN accuracy on the trunk's features
 if args.trunk_features:
     import lightning as L
-    from torch import nn
 
-    from thesis_lib.metrics.one_shot import one_shot_evaluate
-    from thesis_lib.training.metric_learning import build_embedder, embed, fit_and_evaluate
+    from thesis_lib.training.metric_learning import build_embedder, evaluate_split, fit_and_evaluate, representation
 
     def fit_spec_and_trunk(spec, images, labels, split, config, *, eval_images=None, val_split=None,
                            keep_embeddings=False):
-        """As one_shot.fit_spec, then the trained trunk's features of the same queries and references."""
+        """As one_shot.fit_spec, then the trained trunk's features scored on the same split."""
         L.seed_everything(config.seed, workers=True, verbose=False)
         model = build_embedder(config, len(split.auxiliary_classes))
         run_ = fit_and_evaluate(images, labels, split, config, eval_images=eval_images, val_split=val_split, model=model)
-        features = nn.Sequential(model.trunk, nn.Flatten())
-        q, r = (embed(features, images, idx, image_size=config.image_size, normalize=config.normalize)
-                for idx in (split.queries, split.references))
-        trunk_accuracies.append(one_shot_evaluate(q, labels[split.queries], r, labels[split.references],
-                                                  normalize=config.normalize_embeddings).accuracy)
+        trunk_accuracies.append(evaluate_split(
+            representation(model, "trunk"), images if eval_images is None else eval_images, labels, split,
+            image_size=config.image_size, normalize=config.normalize,
+            normalize_embeddings=config.normalize_embeddings).accuracy)
         return run_, None
 
     dml.fit_spec = fit_spec_and_trunk  # recipe_search trains through the module's name

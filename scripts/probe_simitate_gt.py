@@ -51,7 +51,6 @@ clock is the mechanism that reproduces the thesis's numbers, not a documented on
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 from pathlib import Path
 
@@ -61,7 +60,7 @@ import pybullet as pb
 from thesis_lib.config import data_root
 from thesis_lib.data.simitate import load_examples
 from thesis_lib.metrics.trajectory import Trajectory, evaluate
-from thesis_lib.sim.imitation import clamp_to_reach, imitate, place_robot
+from thesis_lib.sim.imitation import clamp_to_reach, imitate, place_robot, single_ik_call
 from thesis_lib.sim.robots import Robot, tiago_spec
 from thesis_lib.sim.scene import direct_client
 
@@ -73,25 +72,16 @@ PUBLISHED_TORSO = (0.1, 0.3)
 
 
 def ik_call(robot: Robot, target: np.ndarray, settings: str) -> None:
-    """One IK call from the current joints with the ``settings``' null space; the arm joints of the
-    solution applied, clamped to their limits (as the library's ``single_ik_call``)."""
-    mov = robot.movable
-    kw = {}
+    """The library's one IK call (``single_ik_call``) with the ``settings``' null space."""
     if settings == "library":
-        kw = dict(restPoses=robot.rest[mov].tolist(), jointRanges=(robot.upper[mov] - robot.lower[mov]).tolist())
+        single_ik_call(robot, target)
     elif settings == "published":
+        mov = robot.movable
         ranges = np.full(len(mov), 10.0)
         ranges[mov.index(robot.joint_index["torso_lift_joint"])] = 1.9
-        kw = dict(restPoses=[0.0] * len(mov), jointRanges=ranges.tolist())
-    if settings != "none":
-        kw.update(lowerLimits=robot.lower[mov].tolist(), upperLimits=robot.upper[mov].tolist())
-    sol = np.asarray(pb.calculateInverseKinematics(robot.body, robot.ee, [float(v) for v in target],
-                                                   physicsClientId=robot.client, **kw))
-    q = robot.joints()
-    q_all = q.copy()
-    q_all[mov] = sol
-    q[robot.arm] = np.clip(q_all[robot.arm], robot.lower[robot.arm], robot.upper[robot.arm])
-    robot.set_joints(q)
+        single_ik_call(robot, target, rest_poses=np.zeros(len(mov)), joint_ranges=ranges)
+    else:
+        single_ik_call(robot, target, null_space=False)
 
 
 def follow(robot: Robot, targets: np.ndarray, settings: str) -> np.ndarray:
@@ -102,14 +92,6 @@ def follow(robot: Robot, targets: np.ndarray, settings: str) -> np.ndarray:
         ik_call(robot, t, settings)
         out[k] = robot.ee_pose()[:3, 3]
     return out
-
-
-def receive_times(csv_path: Path, child: str = "hand") -> np.ndarray:
-    """The ``%time`` column (s) of the CSV's ``world -> child`` rows, in header-stamp order: the time
-    ``rostopic echo`` received each message, beside the ``header.stamp`` the library reads."""
-    with open(csv_path, newline="") as f:
-        rows = [(int(r[2]), int(r[0])) for r in csv.reader(f) if len(r) > 4 and r[3] == "world" and r[4] == child]
-    return np.array([t for _, t in sorted(rows, key=lambda r: r[0])], dtype=np.float64) * 1e-9
 
 
 def error(seq, ee: np.ndarray, max_dt: float, offset: float = 0.0, gt_stamps: np.ndarray | None = None) -> dict:
@@ -152,9 +134,7 @@ def main(argv=None) -> None:
                 frame = float(np.median(np.diff(seq.hand.extra["stamps"])))
                 line["frame_s"] = round(frame, 4)
                 if "clock" in args.what:
-                    recv = receive_times(folder / f"{seq.name}.csv")
-                    if len(recv) != len(im.stamps):
-                        raise SystemExit(f"{seq.name}: {len(recv)} %time values for {len(im.stamps)} hand poses")
+                    recv = seq.hand.extra["receive_stamps"]  # the CSV's %time, in header-stamp order
                     line["clock_offset_s"] = round(float(np.median(recv - seq.hand.extra["stamps"])), 4)
                     line["clock"] = error(seq, im.ee_positions, args.max_dt, gt_stamps=recv)
                 if "lag" in args.what:

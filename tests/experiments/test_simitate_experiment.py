@@ -150,9 +150,14 @@ def test_the_clock_table_scores_the_same_end_effector_on_the_hand_s_recording_cl
     assert row["Max (recorded)"] == pytest.approx(0.5 * lag)
     assert row["Mean (recorded)"] == pytest.approx(0.5 * lag, rel=0.01) and row["RMSE (recorded)"] == pytest.approx(0.5 * lag, rel=0.01)
     assert row["thesis row"] == "Heart, TIAGo GT" and row["thesis Mean"] == THESIS["7.3"].cell("Heart, TIAGo GT", "Mean")
+    # the summary of both clocks over the two rows: |0 - thesis| on the header clock
+    gaps = X.clock_gaps(header, rows)
+    thesis_means = [THESIS["7.3"].cell(f"Heart, TIAGo {i}", "Mean") for i in ("KP", "GT")]
+    assert gaps["header"] == (pytest.approx(sum(thesis_means) / 2), 2) and gaps["recording"][1] == 2
     # a hand without a recording clock (the synthetic stand-in) keeps its row, with None there
     bare = S.trajectory_sample("test", "world->hand", stamps_ns, pose)
     seq2 = replace(seq, hand=bare)
     header, rows = X.clock_table([replace(o, sequence=seq2) for o in outcomes], THESIS["7.3"])
     row = dict(zip(header, rows[1]))
     assert row["clock offset s"] is None and row["Mean (recorded)"] is None and row["Mean"] == pytest.approx(0.0, abs=1e-12)
+    assert set(X.clock_gaps(header, rows)) == {"header"}

@@ -101,3 +101,22 @@ def test_unknown_ik_mode_is_refused():
         pl = I.Placement(np.zeros(3), 0.0, np.zeros(3), 1.0, 0.0, 0.0, 0.0, 1)
         with pytest.raises(ValueError, match="ik must be one of"):
             I.imitate(robot, [0.0], [[0.5, 0.0, 0.5]], pl, ik="two_calls")
+
+
+def test_single_ik_call_takes_the_null_space_it_is_given():
+    # the robot's own rest pose and ranges given explicitly are the default call; another rest pose
+    # or no null space at all (the published configs' and PyBullet's plain settings) moves the joints
+    target = np.array([0.4, 0.2, 0.5])
+    with direct_client() as c:
+        robot = R.Robot(c, R.panda_spec())
+        mov = robot.movable
+
+        def solve(**kw):
+            robot.set_joints(robot.rest)
+            return I.single_ik_call(robot, target, **kw)[0]
+
+        default = solve()
+        np.testing.assert_array_equal(solve(rest_poses=robot.rest[mov], joint_ranges=robot.upper[mov] - robot.lower[mov]),
+                                      default)
+        assert not np.allclose(solve(rest_poses=np.zeros(len(mov)), joint_ranges=np.full(len(mov), 10.0)), default)
+        assert not np.allclose(solve(null_space=False), default)

@@ -10,8 +10,7 @@ Formats (verified on the five published basic-motion examples, see the data's SO
   seconds. Leading ``/`` of tf frame names (``/kinect2_mocap``) are dropped. The file holds a
   second clock, ``%time``, when the message was recorded (``rostopic echo -b`` prints a bag's
   receive time): on the examples it runs 78-85 ms behind the hand's header stamps; it is kept as
-  ``receive_stamps`` (Table 7.3's GT
-  rows, :func:`thesis_lib.experiments.simitate.clock_table`).
+  ``receive_stamps`` (Table 7.3's GT rows, :func:`thesis_lib.experiments.simitate.clock_table`).
 * ``<sequence>.pkl`` is a Python-2 pickle ``{'baseline_trajectory': N x 4 [stamp_ns, x, y, z]}``,
   the keypoint baseline of Sec. 7.4.3 (OpenPose right wrist projected with depth) in the camera's
   optical frame. Read only through :mod:`thesis_lib.data.safe_pickle`.

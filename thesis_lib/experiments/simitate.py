@@ -349,19 +349,25 @@ def residual_table(outcomes: Iterable[Outcome]) -> tuple[list[str], list[list]]:
     return header, rows
 
 
+def _thesis_reference(o: Outcome, thesis_table, columns: Sequence[str]) -> list:
+    """``[thesis row, its cells in columns...]`` of the row ``o`` is compared with, all None where
+    the thesis has no such row."""
+    ref = o.spec.thesis_row
+    if ref not in thesis_table.row_names:
+        return [None] * (1 + len(columns))
+    return [ref] + [thesis_table.cell(ref, c) for c in columns]
+
+
 def thesis_comparison(outcomes: Iterable[Outcome], thesis_table) -> tuple[list[str], list[list]]:
     """Each regenerated row (no alignment) beside the thesis row it is compared with: the same
     robot's, or the Sawyer's for a stand-in robot (a reference only: the robots differ)."""
     header = ["row", "IK", "Min", "Max", "Mean", "RMSE", "thesis row", "thesis Min", "thesis Max", "thesis Mean",
               "thesis RMSE"]
-    names = set(thesis_table.row_names)
     rows = []
     for o in outcomes:
         st = _stats(o, "none")
-        ref = o.spec.thesis_row
-        thesis = [thesis_table.cell(ref, c) for c, _ in ERROR_COLUMNS] if ref in names else [None] * 4
         rows.append([o.spec.row, IK_LABELS[o.spec.ik]] + [float(st[k]) for _, k in ERROR_COLUMNS]
-                    + [ref if ref in names else None] + thesis)
+                    + _thesis_reference(o, thesis_table, [c for c, _ in ERROR_COLUMNS]))
     return header, rows
 
 
@@ -380,7 +386,6 @@ def clock_table(outcomes: Iterable[Outcome], thesis_table, max_dt: float = 0.02)
 
     header = ["row", "clock offset s", "Mean", "RMSE", "Mean (recorded)", "Max (recorded)", "RMSE (recorded)",
               "thesis row", "thesis Mean", "thesis Max", "thesis RMSE"]
-    names = set(thesis_table.row_names)
     rows = []
     for o in outcomes:
         if o.spec.ik != thesis_ik(o.spec.input):
@@ -397,11 +402,23 @@ def clock_table(outcomes: Iterable[Outcome], thesis_table, max_dt: float = 0.02)
             t = evaluate(gt, ee, alignment="none", max_dt=max_dt, metrics=("ape",))["ape"]["translation"]
             offset = float(np.median(hand.extra["receive_stamps"] - hand.extra["stamps"]))
             recorded = [offset, float(t["mean"]), float(t["max"]), float(t["rmse"])]
-        ref = o.spec.thesis_row
-        thesis = [thesis_table.cell(ref, c) for c in ("Mean", "Max", "RMSE")] if ref in names else [None] * 3
         rows.append([o.spec.row, recorded[0], float(st["mean"]), float(st["rmse"])] + recorded[1:]
-                    + [ref if ref in names else None] + thesis)
+                    + _thesis_reference(o, thesis_table, ("Mean", "Max", "RMSE")))
     return header, rows
+
+
+def clock_gaps(header: Sequence[str], rows: Iterable[Sequence]) -> dict[str, tuple[float, int]]:
+    """Per clock of :func:`clock_table` (``"header"``, ``"recording"``): the mean |ours - thesis| of
+    the Mean column (m) and the number of rows that have both; a clock no row has is left out."""
+    col = {h: i for i, h in enumerate(header)}
+    rows = list(rows)
+    out = {}
+    for clock, key in (("header", "Mean"), ("recording", "Mean (recorded)")):
+        gaps = [abs(r[col[key]] - r[col["thesis Mean"]]) for r in rows
+                if r[col[key]] is not None and r[col["thesis Mean"]] is not None]
+        if gaps:
+            out[clock] = (sum(gaps) / len(gaps), len(gaps))
+    return out
 
 
 # -- the effect metric on a place task (Sec. 7.4.1, synthetic scenes) -------------------------
@@ -438,5 +455,5 @@ def sequence_skips(skipped: Iterable) -> list[str]:
 __all__ = ["ImitationSpec", "ImitationConfig", "Outcome", "INPUTS", "IK_MECHANISMS", "IK_LABELS", "ERROR_COLUMNS",
            "motion_label", "load_sequences", "sequence_table", "keypoint_error_table", "example_records",
            "sequence_records", "overview_cells", "available_ik_mechanisms", "thesis_ik", "row_name", "row_specs",
-           "execute", "cells", "run", "alignment_table", "residual_table", "thesis_comparison", "clock_table", "effect_table",
+           "execute", "cells", "run", "alignment_table", "residual_table", "thesis_comparison", "clock_table", "clock_gaps", "effect_table",
            "sequence_skips"]

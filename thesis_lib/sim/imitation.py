@@ -150,21 +150,28 @@ def hold_index(stamps: np.ndarray, control_stamps: np.ndarray) -> np.ndarray:
 IK_MODES = ("converged", "single_call")
 
 
-def single_ik_call(robot: Robot, target: np.ndarray) -> tuple[np.ndarray, float]:
+def single_ik_call(robot: Robot, target: np.ndarray, *, rest_poses=None, joint_ranges=None,
+                   null_space: bool = True) -> tuple[np.ndarray, float]:
     """The published script's IK step: one PyBullet IK call from the robot's current joints.
 
-    Limits, ranges and the robot's rest pose (the null-space target) as in the published
-    configs; PyBullet's default ``maxNumIterations``/``residualThreshold``; the arm joints of the
-    solution are applied, clamped to their limits. Returns ``(q, residual)``; a failed call keeps
-    the joints (and is counted in ``robot.ik_failures``).
+    Limits, ranges and the rest pose (the null-space target) as in the published configs: by
+    default the robot's rest pose and its joints' true ranges; ``rest_poses`` / ``joint_ranges``
+    (one value per movable joint) replace them, and ``null_space=False`` passes none of the three
+    (PyBullet's plain solver). PyBullet's default ``maxNumIterations``/``residualThreshold``; the arm
+    joints of the solution are applied, clamped to their limits. Returns ``(q, residual)``; a
+    failed call keeps the joints (and is counted in ``robot.ik_failures``).
     """
     q = robot.joints()
     mov = robot.movable
+    kw = {}
+    if null_space:
+        ranges = robot.upper[mov] - robot.lower[mov] if joint_ranges is None else joint_ranges
+        rest = robot.rest[mov] if rest_poses is None else rest_poses
+        kw = dict(lowerLimits=robot.lower[mov].tolist(), upperLimits=robot.upper[mov].tolist(),
+                  jointRanges=[float(v) for v in ranges], restPoses=[float(v) for v in rest])
     try:
         sol = np.asarray(pb.calculateInverseKinematics(
-            robot.body, robot.ee, [float(v) for v in target], lowerLimits=robot.lower[mov].tolist(),
-            upperLimits=robot.upper[mov].tolist(), jointRanges=(robot.upper[mov] - robot.lower[mov]).tolist(),
-            restPoses=robot.rest[mov].tolist(), physicsClientId=robot.client))
+            robot.body, robot.ee, [float(v) for v in target], physicsClientId=robot.client, **kw))
     except pb.error:
         sol = None
     if sol is None or not np.all(np.isfinite(sol)):
