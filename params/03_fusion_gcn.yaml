@@ -1,11 +1,10 @@
 # Notebook 03 (Chapter 4, Fusion-GCN, Tables 4.1-4.3): every parameter with its default, i.e. the
 # `default` profile: the six Skeleton/IMU rows of Table 4.1 on the real UTD-MHAD data, cross-subject
 # (odd subjects train, even test), single-stream AGCN of the thesis width (3,454,099 / 3,456,631
-# parameters). Budget (CPU, two parts, params/default/03_fusion_gcn.yaml; measured ~20 s per epoch at
-# T = 64 in bf16 on an otherwise idle 2-core machine, 6x slower beside another training job): the
-# part `headline`, 3 seeds each for Skeleton and Skeleton + IMU (Center), 1 h 28 min (its first run
-# shared the cores for 20 min; alone ~65 min); the part `others`, 1 seed for the other four rows and
-# the preprocessing probe. The thesis's
+# parameters). Budget (CPU, params/default/03_fusion_gcn.yaml): one training run per part (3 seeds
+# each for Skeleton and Skeleton + IMU (Center), 1 seed for the other four rows), the preprocessing
+# probe a part of its own, and the part `table`, which pools the runs into the tables; the records
+# in results/default/records/ give each part's wall time. The thesis's
 # 60 epochs at T = 128 (~40 min per run even in bf16 on this CPU) do not fit, so the runs are
 # shorter with the same schedule shape: T = 64, 30 epochs, three cosine cycles (warm restarts
 # every 10, as 20/40 of 60), Adam 1e-3, weight decay 0.01, batch 8, bf16 autocast, final epoch.
@@ -15,7 +14,8 @@ data_root: null                # null: --data-root, else $THESIS_DATA_ROOT, else
 results_base: null             # null: results/<profile>/ in the repository
 seed: 0                        # seeds the synthetic stand-in (the runs use `seeds`)
 require_real: false            # true: absent UTD-MHAD is an error instead of a synthetic stand-in
-part: null                     # the runner sets it from `parts` (default profile: two parts)
+part: null                     # the runner sets it from `parts` (default profile: one run per part, then `table`)
+pool: null                     # parts whose saved runs this part pools into the tables (null: it trains `rows`)
 allow_synthetic: true          # absent UTD-MHAD runs its synthetic stand-in (marked synthetic); false: an error
 synthetic_scale: 0.1           # stand-in size as a fraction of UTD-MHAD's 861 records
 per_class: null                # null: the full cross-subject protocol; an int caps samples per class and split

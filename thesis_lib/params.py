@@ -229,6 +229,7 @@ class FusionGcn(NotebookParams):
     """03_fusion_gcn: Chapter 4, Fusion-GCN on UTD-MHAD (Tables 4.1-4.3)."""
 
     part: str | None  # set by the runner from the profile's parts (None: the whole notebook)
+    pool: list[str] | None  # earlier parts whose saved runs this part pools (it trains nothing)
 
     allow_synthetic: bool  # an absent UTD-MHAD runs its synthetic stand-in (marked) instead of failing
     synthetic_scale: float

@@ -9,6 +9,11 @@ one :func:`~thesis_lib.training.graph.fit_and_test` per seed, mean and std in %.
 of Table 4.1 and every MMAct row of Table 4.2 are specs whose cells are not regenerated, with
 the reason (:func:`not_regenerated`), so that their data paths can be wired in later.
 
+A run longer than a session is split into parts (``params/default/03_fusion_gcn.yaml``), one
+training run each: a part saves its runs (:func:`runs_document`, the test labels and predictions
+of each seed with its metrics), and a pooling part reads them back (:func:`load_runs`) and writes
+the table over all seeds, as if one run had trained them.
+
 Besides the thesis cells: the parameter counts of §4.4.4 (:func:`parameter_rows`), the classes
 most improved by fusion (:func:`improved_classes`, the UTD-MHAD analogue of Table 4.3, which
 the thesis gives for MMAct), confusion matrices (:func:`confusion_figures`), and the short
@@ -21,6 +26,7 @@ trained model"), or the best validation accuracy on training subjects held out p
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 import warnings
 from dataclasses import dataclass
@@ -30,7 +36,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..metrics.classification import per_class_accuracy
-from ..training.classification import mean_std
+from ..training.classification import RunResult, mean_std
 from .base import Cell, RowSpec, percent
 from .signal_images import Prepared, RowResult, confusion_figure, prepare
 from .signal_images import vs_thesis as rows_vs_thesis
@@ -40,7 +46,8 @@ __all__ = ["FusionRow", "Preprocessing", "TABLE_4_1_ROWS", "TABLE_4_2_ROWS", "RE
            "run_table", "train_config", "cells", "not_regenerated", "NOT_REGENERATED_HEADER", "parameter_count",
            "parameter_rows", "PARAMETER_HEADER", "per_class", "improved_classes", "IMPROVED_HEADER",
            "confusion_figures", "probe_preprocessing", "probe_winner", "subject_folds", "PROBE_HEADER",
-           "detail_rows", "DETAIL_HEADER", "vs_thesis", "seeds_for"]
+           "detail_rows", "DETAIL_HEADER", "vs_thesis", "seeds_for", "runs_document", "load_runs",
+           "runs_file"]
 
 
 @dataclass(frozen=True)
@@ -198,9 +205,14 @@ def run_row(prepared: Prepared, spec: FusionRow, prep: Preprocessing, config, *,
         cfg = dataclasses.replace(config, seed=int(seed))
         runs.append(fit_and_test(dm, lambda: fusion_gcn(prepared.num_classes, spec.variant, **kwargs), cfg,
                                  log_dir=log_dir, run_name=f"{slug}/seed{seed}", num_classes=prepared.num_classes))
+    return _row_result(spec.row, runs, time.perf_counter() - t0)
+
+
+def _row_result(row: str, runs: Sequence[RunResult], seconds: float) -> RowResult:
+    """Mean and sample std over the runs of one row."""
     stats = {k: mean_std([r.metrics[k] for r in runs]) for k in runs[0].metrics}
-    return RowResult(spec.row, {k: v[0] for k, v in stats.items()}, {k: v[1] for k, v in stats.items()}, runs,
-                     time.perf_counter() - t0)
+    return RowResult(row, {k: v[0] for k, v in stats.items()}, {k: v[1] for k, v in stats.items()}, list(runs),
+                     seconds)
 
 
 def run_table(prepared: Prepared, specs: Sequence[FusionRow], prep: Preprocessing, config, *,
@@ -214,7 +226,8 @@ def run_table(prepared: Prepared, specs: Sequence[FusionRow], prep: Preprocessin
     from ..progress import steps, terminal
 
     results: dict[str, RowResult] = {}
-    for spec in steps([s for s in specs if s.regenerable], desc, label=lambda s: s.row):
+    todo = [s for s in specs if s.regenerable]
+    for spec in steps(todo, desc, label=lambda s: s.row) if todo else ():  # no progress line for nothing
         row_seeds = seeds(spec.row) if callable(seeds) else seeds
         res = run_row(prepared, spec, prep, config, seeds=row_seeds, log_dir=log_dir, channels=channels,
                       val_fraction=val_fraction)
@@ -223,6 +236,98 @@ def run_table(prepared: Prepared, specs: Sequence[FusionRow], prep: Preprocessin
                  f"{percent(res.metrics_std['accuracy']):.1f} ({len(res.runs)} seeds, {res.seconds:.0f} s, "
                  f"{prepared.source})")
     return results
+
+
+# -- runs saved by one part, pooled by another ---------------------------------------------------
+
+RUNS_FORMAT = 1  # bump when the document's fields change: an older file is refused, not misread
+
+
+def runs_file(root: str | Path, part: str) -> Path:
+    """Where part ``part`` of notebook 03 saves its runs (``Outputs.json("4.1_runs_<part>")``)."""
+    return Path(root) / "json" / f"4.1_runs_{part}.json"
+
+
+def runs_document(results: dict[str, RowResult], seeds: Callable[[str], Sequence[int]], source: str) -> dict:
+    """What a part saves of its runs, for a pooling part: per row and seed the test labels and
+    predictions (the argmax of the scores), the confusion matrix, the metrics and how the run was
+    selected. The scores themselves are left out (27 floats a sample); the metrics they gave are kept."""
+    rows = {}
+    for row, res in results.items():
+        row_seeds = [int(s) for s in seeds(row)]
+        if len(row_seeds) != len(res.runs):
+            raise ValueError(f"row {row!r}: {len(res.runs)} runs but seeds {row_seeds}")
+        rows[row] = {"seconds": round(res.seconds, 1), "runs": [
+            {"seed": seed, "metrics": {k: float(v) for k, v in r.metrics.items()},
+             "labels": np.asarray(r.labels).astype(int).tolist(),
+             "predictions": np.asarray(r.scores).argmax(axis=1).astype(int).tolist(),
+             "indices": np.asarray(r.indices).astype(int).tolist(),
+             "confusion": np.asarray(r.confusion).astype(int).tolist(),
+             "selection": r.selection, "selected_epoch": int(r.selected_epoch),
+             "epochs_trained": int(r.epochs_trained), "init": r.init, "fit_seconds": round(float(r.fit_seconds), 1),
+             "precision": r.precision}
+            for seed, r in zip(row_seeds, res.runs)]}
+    return {"format": RUNS_FORMAT, "source": source, "rows": rows}
+
+
+def _run_from(doc: dict, num_classes: int) -> RunResult:
+    # The saved predictions stand in for the scores as one-hot rows: every argmax-based metric
+    # (accuracy, per-class recall, confusion) is as the run computed it; top-5 comes from its metrics.
+    predictions = np.asarray(doc["predictions"], dtype=np.int64)
+    scores = np.zeros((len(predictions), num_classes), dtype=np.float32)
+    scores[np.arange(len(predictions)), predictions] = 1.0
+    return RunResult(metrics=dict(doc["metrics"]), confusion=np.asarray(doc["confusion"], dtype=np.int64),
+                     labels=np.asarray(doc["labels"], dtype=np.int64), scores=scores,
+                     indices=np.asarray(doc["indices"], dtype=np.int64), selection=doc["selection"],
+                     selected_epoch=doc["selected_epoch"], epochs_trained=doc["epochs_trained"], init=doc["init"],
+                     log_dir="", fit_seconds=doc["fit_seconds"], precision=doc["precision"])
+
+
+def load_runs(root: str | Path, parts: Sequence[str], num_classes: int, *, rows: Sequence[str],
+              seeds: Callable[[str], Sequence[int]], source: str | None = None) -> tuple[dict[str, RowResult], str]:
+    """The runs that ``parts`` saved (:func:`runs_document`), pooled per row in the order of
+    ``rows``, and their common data source.
+
+    Refused, naming the file: a part that saved nothing (it has not run), a file of another format,
+    parts of different data sources (or another than ``source``, where given), a seed run twice for
+    one row, and a row whose pooled seeds are not ``seeds(row)`` (the pooling part's parameters and
+    its parts' disagree).
+    """
+    pooled: dict[str, list[tuple[int, RunResult]]] = {}
+    seconds: dict[str, float] = {}
+    sources = {}
+    for part in parts:
+        path = runs_file(root, part)
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))["data"]
+        except FileNotFoundError:
+            raise FileNotFoundError(f"{path}: part {part!r} has saved no runs; run it first "
+                                    f"(python -m thesis_lib regenerate --only 03.{part})") from None
+        except (ValueError, KeyError, TypeError) as e:
+            raise ValueError(f"{path}: not a runs document ({e})") from None
+        if not isinstance(doc, dict) or doc.get("format") != RUNS_FORMAT:
+            raise ValueError(f"{path}: runs document of format {doc.get('format') if isinstance(doc, dict) else None}"
+                             f", expected {RUNS_FORMAT}; rerun part {part!r}")
+        sources[part] = doc["source"]
+        for row, entry in doc["rows"].items():
+            for run in entry["runs"]:
+                if run["seed"] in {s for s, _ in pooled.get(row, [])}:
+                    raise ValueError(f"{path}: row {row!r} seed {run['seed']} was saved by an earlier part too")
+                pooled.setdefault(row, []).append((run["seed"], _run_from(run, num_classes)))
+            seconds[row] = seconds.get(row, 0.0) + float(entry["seconds"])
+    if len(set(sources.values()) | ({source} if source and sources else set())) > 1:
+        raise ValueError(f"the pooled parts ran on different data: {sources}" + (f", this part on {source}" if source else ""))
+    results = {}
+    for row in rows:
+        got, want = sorted(s for s, _ in pooled.get(row, [])), sorted(int(s) for s in seeds(row))
+        if got != want:
+            raise ValueError(f"row {row!r}: the parts {list(parts)} saved seeds {got}, the parameters ask for {want}")
+        runs = [r for _, r in sorted(pooled[row], key=lambda sr: sr[0])]
+        results[row] = _row_result(row, runs, seconds[row])
+    extra = sorted(set(pooled) - set(rows))
+    if extra:
+        raise ValueError(f"the parts {list(parts)} saved rows {extra} that `rows` does not list")
+    return results, next(iter(sources.values()), "synthetic")
 
 
 # -- thesis cells and extra tables ------------------------------------------------------------
