@@ -195,3 +195,76 @@ def test_default_preprocessing_is_the_committed_probe_winner(committed_table):
     winner = fg.probe_winner([[r[h] for h in fg.PROBE_HEADER] for r in rows])
     for name, p in P.load_parts("03_fusion_gcn", "default").items():
         assert (p["imu_pad"], p["imu_scale"]) == winner, name
+
+
+def _hand_run(labels, scores, accuracy):
+    from thesis_lib.metrics.classification import confusion_matrix
+    from thesis_lib.training.classification import RunResult
+
+    labels, scores = np.asarray(labels), np.asarray(scores, dtype=np.float32)
+    return RunResult(metrics={"accuracy": accuracy, "top5": 1.0}, confusion=confusion_matrix(labels, scores, 3),
+                     labels=labels, scores=scores, indices=np.arange(len(labels)), selection="final epoch (2)",
+                     selected_epoch=2, epochs_trained=2, init="random", log_dir="x", fit_seconds=1.0,
+                     precision="32-true")
+
+
+def test_runs_saved_by_parts_pool_into_the_results_of_one_run(tmp_path):
+    # Two parts train seeds 0 and 1 of Skeleton, a third the Wrist/Hip row; pooled, the rows are
+    # what one run of all three would have given: same mean and std, per-class recall, confusion.
+    from thesis_lib.outputs import Outputs
+
+    labels = [0, 1, 2, 2]
+    s0 = _hand_run(labels, [[.9, .1, 0], [.2, .7, .1], [.1, .1, .8], [.6, .3, .1]], 0.75)   # 3 of 4 right
+    s1 = _hand_run(labels, [[.1, .8, .1], [.2, .7, .1], [.1, .1, .8], [.1, .2, .7]], 0.75)
+    wh = _hand_run(labels, [[.9, .1, 0], [.2, .7, .1], [.1, .1, .8], [.1, .2, .7]], 1.0)
+    seeds = lambda r: fg.seeds_for(r, [0, 1], [0])  # noqa: E731
+    whole = {"Skeleton": fg._row_result("Skeleton", [s0, s1], 2.0),
+             "Skeleton + IMU (Wrist/Hip)": fg._row_result("Skeleton + IMU (Wrist/Hip)", [wh], 1.0)}
+    saved = {"a": ({"Skeleton": fg._row_result("Skeleton", [s0], 1.0)}, lambda r: [0]),
+             "b": ({"Skeleton": fg._row_result("Skeleton", [s1], 1.0)}, lambda r: [1]),
+             "c": ({"Skeleton + IMU (Wrist/Hip)": whole["Skeleton + IMU (Wrist/Hip)"]}, seeds)}
+    for part, (res, part_seeds) in saved.items():
+        out = Outputs(f"03_fusion_gcn.{part}", "smoke", base=tmp_path)
+        path = out.json(f"4.1_runs_{part}", fg.runs_document(res, part_seeds, "real"), source="real")
+        assert path == fg.runs_file(out.root, part)
+    root = Outputs("03_fusion_gcn.t", "smoke", base=tmp_path).root
+    rows = ["Skeleton", "Skeleton + IMU (Wrist/Hip)"]
+    pooled, source = fg.load_runs(root, ["b", "c", "a"], 3, rows=rows, seeds=seeds, source="real")
+    assert source == "real" and list(pooled) == rows
+    for row in rows:
+        assert pooled[row].metrics_mean == whole[row].metrics_mean
+        assert pooled[row].metrics_std == whole[row].metrics_std
+        np.testing.assert_array_equal(fg.per_class(pooled[row], 3), fg.per_class(whole[row], 3))
+        np.testing.assert_array_equal(pooled[row].mean_confusion(), whole[row].mean_confusion())
+    assert [r.labels.tolist() for r in pooled["Skeleton"].runs] == [labels, labels]  # seed order, not part order
+    assert fg.per_class(pooled["Skeleton"], 3).tolist() == [50.0, 100.0, 75.0]
+    assert pooled["Skeleton"].seconds == 2.0
+    # refused: a part that has not run, seeds other than the parameters ask for, a seed saved
+    # twice, another data source, another format
+    with pytest.raises(FileNotFoundError, match=r"4.1_runs_d.json: part 'd' has saved no runs.*--only 03.d"):
+        fg.load_runs(root, ["a", "b", "c", "d"], 3, rows=rows, seeds=seeds)
+    with pytest.raises(ValueError, match=r"row 'Skeleton': .* saved seeds \[0\], the parameters ask for \[0, 1\]"):
+        fg.load_runs(root, ["a", "c"], 3, rows=rows, seeds=seeds)
+    with pytest.raises(ValueError, match="seed 0 was saved by an earlier part too"):
+        fg.load_runs(root, ["a", "a"], 3, rows=rows[:1], seeds=seeds)
+    with pytest.raises(ValueError, match="different data"):
+        fg.load_runs(root, ["a", "b", "c"], 3, rows=rows, seeds=seeds, source="synthetic")
+    with pytest.raises(ValueError, match="rows .*Wrist/Hip.* that `rows` does not list"):
+        fg.load_runs(root, ["a", "b", "c"], 3, rows=rows[:1], seeds=seeds)
+    doc = fg.runs_file(root, "a")
+    doc.write_text(doc.read_text().replace('"format": 1', '"format": 0'))
+    with pytest.raises(ValueError, match="format 0, expected 1; rerun part 'a'"):
+        fg.load_runs(root, ["a", "b"], 3, rows=rows[:1], seeds=seeds)
+    with pytest.raises(ValueError, match="2 runs but seeds"):
+        fg.runs_document(whole, lambda r: [0], "real")
+
+
+def test_the_default_parts_train_each_run_once_and_the_table_pools_them_all():
+    parts = P.load_parts("03_fusion_gcn", "default")
+    trained = [(row, seed) for name, p in parts.items() if not p["pool"]
+               for row in p["rows"] for seed in fg.seeds_for(row, p["seeds"], p["other_seeds"])]
+    table = parts["table"]
+    wanted = [(row, seed) for row in table["rows"] for seed in fg.seeds_for(row, table["seeds"], table["other_seeds"])]
+    assert sorted(trained) == sorted(wanted) and len(trained) == len(set(trained)) == 10
+    assert set(table["pool"]) == {n for n, p in parts.items() if p["rows"] and not p["pool"]}
+    assert [n for n, p in parts.items() if p["probe"]] == ["probe"]
