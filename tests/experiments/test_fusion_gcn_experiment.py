@@ -187,14 +187,24 @@ def test_improved_classes_from_hand_made_accuracies():
         fg.improved_classes(base, fused[:3], names)
 
 
-def test_default_preprocessing_is_the_committed_probe_winner(committed_table):
-    # The default's imu_pad / imu_scale are the best mean of the preprocessing probe that the part
-    # `others` runs and commits (every training subject held out once): this fails when they part.
+def test_no_probe_setting_clearly_beats_the_default_preprocessing(committed_table):
+    # The default's imu_pad / imu_scale (the public code's zero padding, raw units) against every
+    # setting of the committed four-fold preprocessing probe (part `probe`): none may lead it by
+    # more than two standard errors of the paired per-fold differences. This test first asked for
+    # the best mean; the probe's rerun on another CPU flipped that (loop padding 58.7 against 55.2,
+    # paired +3.5 +- 2.8 SE, with fold stds of 21-24), so the best mean follows float-reduction noise
+    # here, and the default stays until a setting leads by a margin the folds support.
+    from thesis_lib.experiments.selection import paired_gap
+
     rows = committed_table("4_preprocessing_probe")
     assert len(rows) == 3 and all(len(r["per fold"].split(" / ")) == 4 for r in rows)  # four folds, not one
-    winner = fg.probe_winner([[r[h] for h in fg.PROBE_HEADER] for r in rows])
-    for name, p in P.load_parts("03_fusion_gcn", "default").items():
-        assert (p["imu_pad"], p["imu_scale"]) == winner, name
+    folds = {(r["IMU pad"], r["IMU scale"]): [float(v) for v in r["per fold"].split(" / ")] for r in rows}
+    defaults = {(p["imu_pad"], p["imu_scale"]) for p in P.load_parts("03_fusion_gcn", "default").values()}
+    assert len(defaults) == 1 and defaults <= set(folds)  # every part preprocesses alike, a setting probed
+    default = defaults.pop()
+    for setting, scores in folds.items():
+        lead, se = paired_gap(scores, folds[default])
+        assert lead <= 2 * se, (setting, lead, se)
 
 
 def _hand_run(labels, scores, accuracy):
