@@ -26,11 +26,14 @@ other_seeds: [0]               # seeds of the other four rows (budget)
 # same length as the target modality T_Skl" (§4.3.1), then both "need to be adjusted to have an
 # equal sequence length" (§4.3.3); either padding of the IMU satisfies that. The choice is measured:
 # the probe (each training subject held out once, results/default/tables/4_preprocessing_probe.md)
-# favours the public code's IMU zero padding over loop padding, so the default keeps the public code.
+# cannot tell them apart: zero padding led on one CPU (61.0 vs 58.3 %), loop padding on another
+# (58.7 vs 55.2, paired +3.5 +- 2.8 SE, fold stds 21-24), so the default keeps the public code, which
+# no probed setting beats by two standard errors (tested; the notebook's text and printout still
+# rank by the best mean, until its next rerun).
 frames: 64                     # T; the public code's 128 (longest skeleton 125) in the thesis profile
 pad: loop                      # skeleton: repeat the sequence to T (public code)
-imu_pad: zero                  # IMU: zeros after the recording (public code, the probe's winner); "loop" the alternative
-# imu_scale raw (the public code, the probe's winner under zero padding): g and deg/s. With loop
+imu_pad: zero                  # IMU: zeros after the recording (public code, not beaten in the probe); "loop" the alternative
+# imu_scale raw (the public code, not beaten in the probe under zero padding): g and deg/s. With loop
 # padding the input batch norm (one statistic per node-channel) makes any per-channel affine
 # rescaling exactly irrelevant (tested); with zero padding the scale moves the padded zeros.
 imu_scale: raw                 # g and deg/s, as the public code (see the comment above)
@@ -45,7 +48,7 @@ precision: bf16-mixed          # bf16 autocast: 11 vs 6.6 seq/s fp32 at T = 128 
 selection: last                # "last": the final epoch (thesis §4.4); "val": best on held-out training subjects
 val_fraction: 0.25             # training subjects held out where selection is "val" and in the probe
 channels: null                 # null: the thesis's 10 AGCN blocks (64..256); a list only in smoke (narrow)
-probe: true                    # the preprocessing probe on held-out training subjects (~7 min of the budget)
+probe: true                    # the preprocessing probe on held-out training subjects (29 min, its own part in the default)
 probe_frames: 64               # the probe's T
 probe_epochs: 6                # the probe's epochs (one cosine cycle)
 probe_folds: null              # training subjects held out in turn (null: all four); one fit per fold and setting

@@ -1,6 +1,6 @@
 # default (CPU): the base (params/03_fusion_gcn.yaml) is this profile; its header gives the budget
-# plan and the deviations from the thesis protocol. One training run per part (~20 min each on one
-# thread where bf16 is native; as two parts, `headline` and `others`, they took 1 h 48 and 1 h 45 min,
+# plan and the deviations from the thesis protocol. One training run per part (12-18 min each on
+# one thread where bf16 is native, two side by side; as two parts, `headline` and `others`, they took 1 h 48 and 1 h 45 min,
 # over the hour a part may take), then `table`, which pools the ten runs into Table 4.1, the Table 4.3
 # analogue and the confusion matrices, exactly as one run of all six rows would (each part saves its
 # test predictions: notebook 03, "Pooling the parts"). `regenerate --only 03.center-s1` reruns one run,
