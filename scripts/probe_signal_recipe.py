@@ -160,12 +160,13 @@ unchanged images repeated the 64 px folds above to the digit, 86.9 / 82.4 / 73.1
   +7.5 / +4.6, +2.8 +- 2.0 SE); at the row's 128 px (``--image-size 128``, two jobs side by side,
   ~820-1,160 s per fold) 91.6 / 88.0 / 82.4 / 80.6, mean 85.7 +- 4.4, against 91.6 / 89.8 / 86.1 / 82.4
   (paired 0.0 / -1.8 / -3.7 / -1.8, -1.8 +- 0.8 SE): the gain at 64 px does not carry to 128 px.
-- ``thickness=2`` (lines two pixels wide) at the row's 128 px (``--image-size 128 --subjects 1 7``, at
-  b364f89 on the AVX-512 EPYC, one thread, beside notebook 03's probe part, ~460-520 s per fold):
-  94.4 / 83.3 against 89.7 / 91.7 for the unchanged images on the same machine (paired +4.7 / -8.4):
-  no clear gain. The unchanged folds themselves differ from the AVX2 machine's 91.6 / 82.4 by -1.9 /
-  +9.3, so on this row one fold moves by up to 9 pp between CPUs, and a two-fold lead of a few points
-  is noise.
+- ``thickness=2`` (lines two pixels wide) at the row's 128 px (``--image-size 128``, four folds, at
+  b364f89 / 1ac8aeb on the AVX-512 EPYC, one thread, two jobs side by side, ~410-520 s per fold):
+  94.4 / 88.0 / 81.5 / 83.3, mean 86.8, against 89.7 / 86.1 / 78.7 / 91.7, mean 86.6, for the unchanged
+  images on the same machine (paired +4.7 / +1.9 / +2.8 / -8.4, +0.3 +- 2.9 SE): no gain. The
+  unchanged folds themselves differ from the AVX2 machine's 91.6 / 89.8 / 86.1 / 82.4 by -1.9 / -3.7 /
+  -7.4 / +9.3, so on this row one fold moves by up to 9 pp between CPUs, and a lead of a few points
+  on two folds is noise.
 So neither the signal reduction, centering nor the line width explains the sparse skeleton row's gap (4.3 pp on the
 test split, 3 seeds), after the schedule, the trunk and the resolution; beyond the thesis's checkpoint
 selection on the test subjects (+1.7 of it: ``scripts/probe_signal_selection.py``), its cause is still open.
