@@ -30,10 +30,35 @@ same machine, embedding -> trunk features): 3 epochs 69.3 -> 73.3, 10 epochs 72.
 error rule keeps the 10-epoch recipe (20 epochs lead by 0.7 +- 1.2), as on the embedding, so the
 search part need not move to the trunk features for its choice to hold.
 
+``--stage-features`` (with ``--trunk-features``, a ResNet trunk) scores the same runs once more on each
+ResNet stage's output (``layer1``-``layer4``), pooled over space (``l1``-``l4``; ``l4`` is the trunk features)
+or flattened (``flat1``-``flat3``), alone and concatenated, each stage L2-normalised first. Measured at the
+commit that adds it (2-core AMD EPYC, AVX-512, one thread, two jobs side by side; draws 0-5; the chosen
+recipe, ResNet-18 random 32 px; trunk features ``l4`` -> third stage ``l3``, mean one-shot accuracy %):
+
+| images | train / held out | epochs | l4 | l3 | l3 - l4 per draw | flat2 | pixels |
+|---|---|---|---|---|---|---|---|
+| skeleton | 3 / 20 | 1 | 49.3 | 51.6 | | 54.1 | 55.0 |
+| skeleton | 7 / 16 | 1 | 55.6 | 56.8 | | 59.3 | 60.0 |
+| skeleton | 11 / 12 | 3 | 59.3 | 63.4 | +3.8 / +5.7 / +0.3 / +11.6 / +7.8 / -4.8 | 66.1 | 63.2 |
+| skeleton | 11 / 12 | 10 | 63.3 | 69.8 | +1.1 / +1.4 / +10.2 / +7.1 / +7.9 / +11.4 | 71.3 | 63.2 |
+| skeleton | 11 / 12 | 20 | 63.7 | 69.3 | -0.5 / +5.1 / +8.0 / +5.7 / +7.3 / +7.8 | 72.6 | 63.2 |
+| skeleton | 15 / 8 | 10 | 75.7 | 78.1 | +3.6 / +5.7 / +2.4 / +2.4 / +0.4 / -0.4 | 79.9 | 67.0 |
+| fused | 11 / 12 | 10 | 57.7 | 64.3 | -0.3 / +16.7 / -1.6 / +3.0 / +12.2 / +9.5 | 68.0 | |
+| inertial, thigh held out | 15 / 8 | 10 | 63.9 | 72.4 | +5.7 / +3.3 / +14.1 / +8.1 / +9.3 / +10.5 | 76.0 | |
+
+The last stage is the one that specialises to the training classes (Yosinski et al. 2014); the third
+keeps more of what tells unseen classes apart, ahead in every setting, by 6.5 +- 1.8 SE with 11
+skeleton classes at the recipe's 10 epochs. The concatenations add nothing to ``l3`` (``l34`` 63.5 there),
+and the flattened stages, which keep the image's layout as the pixels do, lead ``l3`` by a further
+1.5 +- 0.9 SE (``flat2``, same runs): within one standard error, so notebook 04 reads the simpler,
+size-independent pooled stage (``evaluate_on: trunk.layer3``). With 3-7 classes no stage beats the
+images' own pixels.
+
 A recipe's ``metric_loss``, ``miner``, ``alpha`` and ``beta`` go to the spec (``OneShotSpec``), where
 the library takes them: as recipe fields, ``one_shot.spec_config`` replaced them with SL-DML's own
 (triplet loss, multi-similarity miner, 0.5 / 0.5), silently, until the commit that routes them here
-(none of the measurements below set them).
+(none of the measurements below set them); ``one_shot.Recipe`` now refuses them.
 
 Validation only: the recipe it points to still has to be put to notebook 04's search, whose table
 the default's training parts carry (a test checks them against it).
@@ -187,9 +212,14 @@ ap.add_argument("--fused-per-sensor", action="store_true",
 ap.add_argument("--trunk-features", action="store_true",
                 help="also score every run's trunk features (the pooled trunk output, before the two-layer "
                      "perceptron to the embedding) with the same 1-NN: a paired comparison from the same training")
+ap.add_argument("--stage-features", action="store_true",
+                help="with --trunk-features and a ResNet trunk: also score every run on the pooled output of each "
+                     "ResNet stage (layer1-4) and on their concatenations, each stage L2-normalised first")
 ap.add_argument("--threads", type=int, default=1, help="torch CPU threads (default 1)")
 args = ap.parse_args()
 torch.set_num_threads(args.threads)
+if args.stage_features and not args.trunk_features:
+    raise SystemExit("--stage-features scores the runs that --trunk-features hooks into: give both")
 if args.fused_per_sensor:
     if args.modality != "fused":
         raise SystemExit(f"--fused-per-sensor needs --modality fused, not {args.modality}")
@@ -223,13 +253,48 @@ if args.trunk_features:
             representation(model, "trunk"), images if eval_images is None else eval_images, labels, split,
             image_size=config.image_size, normalize=config.normalize,
             normalize_embeddings=config.normalize_embeddings).accuracy)
+        if args.stage_features:
+            score_stages(model.trunk, images if eval_images is None else eval_images, labels, split, config)
         return run_, None
+
+    STAGE_SETS = {"l1": (1,), "l2": (2,), "l3": (3,), "l4": (4,), "l34": (3, 4), "l234": (2, 3, 4),
+                  "l1234": (1, 2, 3, 4), "flat1": (-1,), "flat2": (-2,), "flat3": (-3,), "flat23": (-2, -3),
+                  "flat234": (-2, -3, -4), "flat1+l4": (-1, 4), "flat2+l4": (-2, 4), "flat1+l34": (-1, 3, 4)}
+    stage_accuracies: dict[str, list[float]] = {k: [] for k in STAGE_SETS}
+
+    @torch.no_grad()
+    def score_stages(trunk, images, labels, split, config):
+        """Each ResNet stage's globally pooled output, L2-normalised, alone and concatenated."""
+        from torch.nn import functional as F
+
+        from thesis_lib.metrics.one_shot import one_shot_evaluate
+        from thesis_lib.training.classification import SignalImageDataset
+
+        def stages(idx):
+            ds = SignalImageDataset(images, np.zeros(int(max(idx)) + 1, dtype=np.int64), idx,
+                                    image_size=config.image_size, normalize=config.normalize)
+            out = {k: [] for k in (1, 2, 3, 4, -1, -2, -3, -4)}
+            trunk.eval()
+            for x, _, _ in torch.utils.data.DataLoader(ds, batch_size=64):
+                h = trunk.maxpool(trunk.relu(trunk.bn1(trunk.conv1(x))))
+                for k in (1, 2, 3, 4):
+                    h = getattr(trunk, f"layer{k}")(h)
+                    out[k].append(F.normalize(h.mean((2, 3)), dim=1))
+                    out[-k].append(F.normalize(h.flatten(1), dim=1))  # no pooling: the stage's layout kept
+            return {k: torch.cat(v) for k, v in out.items()}
+
+        labels_ = np.asarray(labels)
+        ref, qry = stages(split.references), stages(split.queries)
+        for name, ks in STAGE_SETS.items():
+            stage_accuracies[name].append(one_shot_evaluate(
+                torch.cat([qry[k] for k in ks], 1), labels_[split.queries],
+                torch.cat([ref[k] for k in ks], 1), labels_[split.references]).accuracy)
 
     dml.fit_spec = fit_spec_and_trunk  # recipe_search trains through the module's name
 
 p = load_parts("04_one_shot_dml", "default")["search"]
 named = {r["name"]: r for r in p["recipes"]}
-SPEC_LOSS_FIELDS = ("metric_loss", "miner", "alpha", "beta")
+SPEC_LOSS_FIELDS = dml.SPEC_LOSS_FIELDS
 recipes = []
 for item in args.recipe or [r["name"] for r in p["recipes"]]:
     entry = named.get(item)
@@ -270,6 +335,9 @@ for recipe, overrides in recipes:
     spec = dataclasses.replace(base_spec, **overrides)
     t0 = time.perf_counter()
     trunk_accuracies.clear()
+    if args.stage_features:
+        for v in stage_accuracies.values():
+            v.clear()
     res = dml.recipe_search(spec, utd, settings, [recipe], val_classes=val_classes, draws=draws, bank=bank,
                             always_held_out=always)[0]
     print(json.dumps({"recipe": recipe.name, "loss": overrides, "modality": args.modality, "train_classes": 23 - val_classes,
@@ -279,5 +347,7 @@ for recipe, overrides in recipes:
                       "threads": args.threads, "inertial_scaling": settings.inertial_scaling,
                       "thigh_held_out": args.thigh_held_out, "fused_per_sensor": args.fused_per_sensor,
                       **({"trunk_mean": round(100 * float(np.mean(trunk_accuracies)), 1),
-                          "trunk_per_draw": [round(100 * a, 1) for a in trunk_accuracies]} if args.trunk_features else {})}),
+                          "trunk_per_draw": [round(100 * a, 1) for a in trunk_accuracies]} if args.trunk_features else {}),
+                      **({"stages": {k: [round(100 * float(np.mean(v)), 1), [round(100 * a, 1) for a in v]]
+                                     for k, v in stage_accuracies.items()}} if args.stage_features else {})}),
           flush=True)

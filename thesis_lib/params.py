@@ -210,7 +210,7 @@ class OneShotDml(NotebookParams):
     selection: Literal["last", "val"]
     val_classes: int
     recalibrate_bn: bool
-    evaluate_on: Literal["embedding", "trunk"]  # what one-shot evaluation compares (MetricLearningConfig)
+    evaluate_on: str  # "embedding", "trunk" or "trunk.<submodule>": what the 1-NN compares (MetricLearningConfig checks it)
     utd_per_class: int | None
     ntu_scale: float
     ntu_per_class: int | None

@@ -27,7 +27,11 @@ parts:
     # training classes, by 3-10 pp (7 train, skeleton: 49.1 -> 55.6; 15 train: 72.2 -> 75.7). The
     # search part keeps the thesis's embedding; scored on the trunk features its candidates give the same
     # choice (the probe's docstring: 20 epochs lead the 10 by 0.7 +- 1.2, within one SE).
-    evaluate_on: trunk
+    # Since then the third stage of that trunk (ResNet-18's layer3, pooled over space) in its place: ahead of
+    # the whole trunk's output on held-out auxiliary classes in every setting measured (--stage-features, the
+    # probe's docstring), skeleton with 3 / 7 / 11 / 15 training classes +2.3 / +1.2 / +6.5 / +2.4, fused (11)
+    # +6.6, inertial (15, thigh actions held out) +8.5; with 11 skeleton classes +6.5 +- 1.8 SE over six draws.
+    evaluate_on: trunk.layer3
     # Inertial images at the recipe's 32 px, as the others: the modality part's size table on the trunk
     # features measures 32 px 58.3 against 64 px 53.4 (draws 0-2), where on the embedding 64 px had led
     # (60.9 against 47.5, the base's modality_image_size); the search part, which trains no inertial run,
@@ -43,7 +47,8 @@ parts:
       inertial: {3: 1, 7: 3, 11: 3}
       fused: {3: 3, 7: 10, 11: 10}
   # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
-  modality: {<<: *train, tables: [], modality_search: true}  # 23 min
+  # (its runs train 15 classes, past every K of epochs_by_auxiliary, which it therefore leaves empty)
+  modality: {<<: *train, tables: [], modality_search: true, epochs_by_auxiliary: {}}  # 23 min
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 12 min

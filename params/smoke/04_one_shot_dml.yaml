@@ -16,4 +16,4 @@ ntu_per_class: 2
 epochs_search_sizes: [21]      # the epochs search's code, once (2 classes held out)
 epochs_search_candidates: [1]
 epochs_search_modalities: [skeleton]
-evaluate_on: trunk             # the default's training parts' evaluation, so CI runs it
+evaluate_on: trunk.layer3      # the default's training parts' evaluation, so CI runs it

@@ -203,6 +203,27 @@ def test_validation_selection_uses_only_auxiliary_classes(tmp_path):
     assert res3.selection == "final epoch"
 
 
+def test_the_cells_selection_says_what_one_shot_compared_and_that_batch_norm_was_recomputed(tmp_path):
+    # the table's selection column dropped everything after the first " (": the trunk features and the
+    # recomputed batch-norm statistics went unsaid in Tables 5.3-5.5
+    ds = _synthetic_utd(tmp_path)
+    spec = dml.TABLE_SPECS["5.3"][0]
+    cfg = dataclasses.replace(TINY, evaluate_on="trunk", recalibrate_bn=True)
+    res = dml.run(spec, ds, dml.RunSettings(cfg, image_size=16), seeds=(0, 1))
+    assert res.selection == ("final epoch, batch-norm statistics recomputed on the training images, "
+                             "one-shot on the trunk features")
+    assert dml.selection_summary("best one-shot accuracy on 4 held-out auxiliary classes (epoch 2 of 3), x") == (
+        "best one-shot accuracy on 4 held-out auxiliary classes, x")
+
+
+def test_a_recipe_refuses_the_loss_fields_that_belong_to_the_spec():
+    # spec_config lays the method's loss over a recipe's fields: a recipe's metric_loss was replaced silently
+    for field_ in dml.SPEC_LOSS_FIELDS:
+        with pytest.raises(ValueError, match=f"recipe 'r'.*{field_}.*belong"):
+            dml.Recipe.from_params({"name": "r", field_: 0.5 if field_ in ("alpha", "beta") else "triplet_margin"})
+    assert dml.Recipe.from_params({"name": "r", "lr": 0.01}).fields == {"lr": 0.01}
+
+
 def test_recipe_from_params_and_its_settings():
     r = dml.Recipe.from_params({"name": "r", "trunk": "efficientnet_lite0", "weights_path": "imagenet",
                                 "image_size": 48, "epochs": 7, "lr": 0.01, "precision": "bf16-mixed"})

@@ -5,7 +5,7 @@ import torch
 from torch import nn
 from torchvision import models as tvm
 
-from thesis_lib.models.embedder import Embedder, build_trunk, describe_trunk, strip_head
+from thesis_lib.models.embedder import Embedder, build_trunk, describe_trunk, is_representation_layer, strip_head
 
 
 def test_resnet18_embedder_shapes_and_ntu_sized_head():
@@ -70,3 +70,19 @@ def test_the_trunk_representation_is_the_pooled_trunk_output_with_the_same_weigh
     assert all(p is q for p, q in zip(trunk.parameters(), model.trunk.parameters()))  # a view, not a copy
     with pytest.raises(ValueError, match="representation layer"):
         model.representation("head")
+
+
+def test_a_trunk_stage_representation_is_that_stage_output_pooled_over_space():
+    torch.manual_seed(0)
+    model = Embedder(5, trunk="resnet18").eval()
+    x = torch.rand(2, 3, 32, 32)
+    stage = model.representation("trunk.layer3")
+    t = model.trunk
+    by_hand = t.layer3(t.layer2(t.layer1(t.maxpool(t.relu(t.bn1(t.conv1(x))))))).mean((2, 3))
+    assert stage(x).shape == (2, 256)
+    torch.testing.assert_close(stage(x), by_hand)
+    assert all(p is q for p, q in zip(stage.parameters(), model.trunk.parameters()))  # a view, not a copy
+    assert not t.layer3._forward_hooks  # the hook is gone after the call
+    with pytest.raises(ValueError, match="no submodule 'layer9'.*layer4"):
+        model.representation("trunk.layer9")
+    assert is_representation_layer("trunk.layer3") and not is_representation_layer("trunk.")

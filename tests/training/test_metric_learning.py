@@ -174,6 +174,8 @@ def test_evaluation_on_the_trunk_features_scores_the_trained_trunk_output(stripe
     assert run.accuracy == by_hand.accuracy and run.result.n_queries == by_hand.n_queries
     assert run.selection.endswith("one-shot on the trunk features")
     assert fit_and_evaluate(images, y, split, fast_config(max_epochs=1)).selection == "final epoch (1)"
+    stage = fit_and_evaluate(images, y, split, fast_config(max_epochs=1, evaluate_on="trunk.5"))  # the 2nd block's ReLU
+    assert stage.selection.endswith("one-shot on the trunk.5 features") and 0 < stage.accuracy <= 1
     with pytest.raises(ValueError, match="evaluate_on"):
         fast_config(evaluate_on="head")
     with pytest.raises(ValueError, match="needs an Embedder"):

@@ -51,6 +51,7 @@ the final epoch is used and the result says so.
 from __future__ import annotations
 
 import dataclasses
+import re
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
@@ -538,10 +539,20 @@ def describe(config: MetricLearningConfig) -> str:
     return describe_trunk(config.trunk, config.weights_path)
 
 
+#: The loss fields a spec may set over its method's (``RECIPES``); a CPU ``Recipe`` may not.
+SPEC_LOSS_FIELDS = ("metric_loss", "miner", "alpha", "beta")
+
+
+def selection_summary(selection: str) -> str:
+    """A run's selection without its epoch numbers, which differ by run: "final epoch (10), batch-norm
+    statistics recomputed ..., one-shot on the trunk features" -> "final epoch, batch-norm ..."."""
+    return re.sub(r" \([^)]*\)", "", selection)
+
+
 def spec_config(spec: OneShotSpec, settings: RunSettings, seed: int) -> MetricLearningConfig:
     """The run configuration of one spec: the profile's base, the method's recipe, the spec's overrides."""
     recipe = dict(RECIPES[spec.method])
-    for k in ("metric_loss", "miner", "alpha", "beta"):
+    for k in SPEC_LOSS_FIELDS:
         if getattr(spec, k) is not None:
             recipe[k] = getattr(spec, k)
     cfg = settings.config
@@ -655,7 +666,7 @@ def run(spec: OneShotSpec, dataset, settings: RunSettings, *, seeds: Sequence[in
                         keep_embeddings=settings.keep_embeddings and i == 0)
         runs.append(r)
         accs.append(r.accuracy)
-        selection = r.selection.split(" (")[0]
+        selection = selection_summary(r.selection)
         if e is not None:
             emb = e
     return SpecResult(spec, accs, runs, split, dataset.source, selection, time.perf_counter() - t0, emb,
@@ -703,7 +714,7 @@ def class_draws(spec: OneShotSpec, dataset, settings: RunSettings, draws: Sequen
                 split=split)
         accs += r.accuracies
         runs += r.runs
-    return SpecResult(spec, accs, runs, split, dataset.source, "; ".join({r.selection.split(" (")[0] for r in runs}),
+    return SpecResult(spec, accs, runs, split, dataset.source, "; ".join(dict.fromkeys(selection_summary(r.selection) for r in runs)),
                       time.perf_counter() - t0)
 
 
@@ -719,6 +730,14 @@ class Recipe:
     image_size: int = 32
     epochs: int = 3
     fields: Mapping[str, Any] = field(default_factory=dict)  # MetricLearningConfig fields (lr, precision, ...)
+
+    def __post_init__(self):
+        # the loss belongs to the method (spec_config lays RECIPES[method] and the spec over the recipe's
+        # fields), so a recipe's loss field would be replaced without a word: refuse it instead
+        loss = sorted(set(self.fields) & set(SPEC_LOSS_FIELDS))
+        if loss:
+            raise ValueError(f"recipe {self.name!r}: {', '.join(loss)} belong(s) to the method and the spec "
+                             f"(OneShotSpec), not to a recipe, which would have them replaced by the method's")
 
     def settings(self, base: RunSettings) -> RunSettings:
         """``base`` with this recipe's trunk, size, epochs and fields."""

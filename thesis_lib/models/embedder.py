@@ -121,17 +121,58 @@ class Embedder(nn.Module):
         return self.classifier(embedding)
 
     def representation(self, layer: str = "embedding") -> nn.Module:
-        """The module whose output one-shot evaluation compares: ``"embedding"`` (this embedder, the
-        thesis) or ``"trunk"`` (the pooled trunk features before the perceptron, sharing its weights)."""
+        """The module whose output one-shot evaluation compares, sharing this embedder's weights:
+        ``"embedding"`` (this embedder, the thesis), ``"trunk"`` (the pooled trunk features before the
+        perceptron) or ``"trunk.<name>"`` (the trunk's submodule ``<name>``, e.g. a ResNet's ``layer3``,
+        its output averaged over space: :class:`StageFeatures`)."""
         if layer == "embedding":
             return self
         if layer == "trunk":
             return nn.Sequential(self.trunk, nn.Flatten(1))
-        raise ValueError(f"representation layer must be one of {REPRESENTATION_LAYERS}, not {layer!r}")
+        if layer.startswith("trunk."):
+            return StageFeatures(self.trunk, layer[len("trunk."):])
+        raise ValueError(f"representation layer must be one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
+                         f"not {layer!r}")
 
 
-#: Where one-shot evaluation reads an :class:`Embedder`: its embedding (the thesis) or its trunk features.
+class StageFeatures(nn.Module):
+    """The output of one submodule of a trunk (e.g. a ResNet's ``layer3``), averaged over its spatial
+    dimensions: ``B x C``. The trunk runs whole; a forward hook keeps the named stage's output.
+
+    Why a stage before the last: a trunk's last stage specialises most to the classes it trained on
+    (Yosinski et al. 2014, "How transferable are features in deep neural networks?"), and one-shot
+    recognition asks it to tell apart classes it never saw.
+    """
+
+    def __init__(self, trunk: nn.Module, name: str):
+        super().__init__()
+        try:
+            trunk.get_submodule(name)
+        except AttributeError:
+            names = [n for n, _ in trunk.named_children()]
+            raise ValueError(f"the trunk ({type(trunk).__name__}) has no submodule {name!r}; "
+                             f"its children: {names}") from None
+        self.trunk, self.name = trunk, name
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        kept: list[torch.Tensor] = []
+        hook = self.trunk.get_submodule(self.name).register_forward_hook(lambda m, i, out: kept.append(out))
+        try:
+            self.trunk(x)
+        finally:
+            hook.remove()
+        out = kept[-1]
+        return (out.mean(dim=tuple(range(2, out.dim()))) if out.dim() > 2 else out).flatten(1)
+
+
+#: Where one-shot evaluation reads an :class:`Embedder`: its embedding (the thesis) or its trunk features;
+#: ``"trunk.<submodule>"`` reads one stage of the trunk (:class:`StageFeatures`).
 REPRESENTATION_LAYERS = ("embedding", "trunk")
+
+
+def is_representation_layer(layer: str) -> bool:
+    """Whether ``layer`` names a representation :meth:`Embedder.representation` can give."""
+    return layer in REPRESENTATION_LAYERS or (layer.startswith("trunk.") and len(layer) > len("trunk."))
 
 
 def describe_trunk(trunk: Trunk, weights_path: str | Path | None = None) -> str:
@@ -144,4 +185,4 @@ def describe_trunk(trunk: Trunk, weights_path: str | Path | None = None) -> str:
     return f"{name} ({init})"
 
 
-__all__ = ["Embedder", "build_trunk", "strip_head", "describe_trunk", "Trunk"]
+__all__ = ["Embedder", "StageFeatures", "is_representation_layer", "build_trunk", "strip_head", "describe_trunk", "Trunk"]

@@ -51,7 +51,7 @@ from torch.utils.data import DataLoader
 
 from ..data.one_shot import OneShotSplit
 from ..metrics.one_shot import OneShotResult, one_shot_evaluate
-from ..models.embedder import REPRESENTATION_LAYERS, Embedder, Trunk, describe_trunk
+from ..models.embedder import REPRESENTATION_LAYERS, Embedder, Trunk, describe_trunk, is_representation_layer
 from .classification import SignalImageDataset, _EpochRecorder, resolve_accelerator
 
 METRIC_LOSSES = ("multi_similarity", "triplet_margin")
@@ -89,7 +89,8 @@ class MetricLearningConfig:
     normalize_embeddings: bool = True  # evaluation distance on L2-normalised embeddings
     # what one-shot evaluation compares: "embedding" (the thesis) or "trunk", the pooled trunk features
     # before the two-layer perceptron (a projection head can discard what the evaluation classes need;
-    # Chen et al. 2020, SimCLR, read their representation before it)
+    # Chen et al. 2020, SimCLR, read their representation before it), or "trunk.<submodule>", one stage
+    # of the trunk pooled over space (e.g. "trunk.layer3" of a ResNet: models.embedder.StageFeatures)
     evaluate_on: str = "embedding"
     recalibrate_bn: bool = False  # recompute batch-norm statistics on the training images before evaluation
     gradient_clip_val: float | None = None
@@ -114,8 +115,9 @@ class MetricLearningConfig:
             raise ValueError("selection must be 'last' or 'val'")
         if self.batch_size % self.m_per_class:
             raise ValueError("batch_size must be a multiple of m_per_class")
-        if self.evaluate_on not in REPRESENTATION_LAYERS:
-            raise ValueError(f"evaluate_on must be one of {REPRESENTATION_LAYERS}, not {self.evaluate_on!r}")
+        if not is_representation_layer(self.evaluate_on):
+            raise ValueError(f"evaluate_on must be one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
+                             f"not {self.evaluate_on!r}")
 
     @classmethod
     def sl_dml(cls, **changes) -> "MetricLearningConfig":
