@@ -32,11 +32,12 @@ parts:
     # probe's docstring), skeleton with 3 / 7 / 11 / 15 training classes +2.3 / +1.2 / +6.5 / +2.4, fused (11)
     # +6.6, inertial (15, thigh actions held out) +8.5; with 11 skeleton classes +6.5 +- 1.8 SE over six draws.
     evaluate_on: trunk.layer3
-    # Inertial images at the recipe's 32 px, as the others: the modality part's size table on the trunk
-    # features measures 32 px 58.3 against 64 px 53.4 (draws 0-2), where on the embedding 64 px had led
-    # (60.9 against 47.5, the base's modality_image_size); the search part, which trains no inertial run,
-    # keeps the base's.
-    modality_image_size: {}
+    # Inertial images at 64 px, the modality part's size table on the third stage's features (trunk.layer3):
+    # 67.6 against 66.5 at 32 px, +1.1 +- 0.8 SE over draws 0-2, past the one-SE rule that keeps the smaller
+    # size. On the whole trunk's output it had measured 32 px 58.3 against 64 px 53.4, and on the embedding
+    # 64 px 60.9 against 47.5. Close either way; the rule decides. The modality part's scaling table and the
+    # epochs part measure at this size too.
+    modality_image_size: {inertial: 64}
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
     # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
     # scaled per sensor, 1 at 3 and 3 up to 11; fused 3 at 3 and 10 above), every other run the recipe's 10.
@@ -48,7 +49,7 @@ parts:
       fused: {3: 3, 7: 10, 11: 10}
   # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
   # (its runs train 15 classes, past every K of epochs_by_auxiliary, which it therefore leaves empty)
-  modality: {<<: *train, tables: [], modality_search: true, epochs_by_auxiliary: {}}  # 23 min
+  modality: {<<: *train, tables: [], modality_search: true, epochs_by_auxiliary: {}}  # 8 min
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   transfer: {<<: *train, tables: ["5.4", "5.5"]}                   # real UTD-MHAD, inter-joint and inter-modal, 12 min
