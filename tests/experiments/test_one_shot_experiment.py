@@ -473,7 +473,10 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     size = sizes[one_standard_error_choice([[float(a) for a in r["per draw"].split(" / ")] for r in sizes])]["image size (px)"]
     assert [int(r["image size (px)"]) for r in sizes] == sorted(parts["modality"]["inertial_search_sizes"])
     assert all(parts[name]["modality_image_size"].get("inertial", parts[name]["image_size"]) == int(size)
-               for name in CARRYING_PARTS)
+               for name in CARRYING_PARTS + ("epochs",))
+    # the epochs part measures what the training parts train: the same images, sizes and representation
+    for k in ("image_size", "modality_image_size", "evaluate_on", "fused_scaling", "inertial_scaling", "trunk"):
+        assert all(parts["epochs"][k] == parts[name][k] for name in TRAINING_PARTS), k
     # the epochs by auxiliary-set size follow the committed epochs table (best_epochs' rule per modality and size)
     by: dict = {}
     for r in committed_table("5_epochs_by_size"):
