@@ -39,14 +39,14 @@ parts:
     # epochs part measure at this size too.
     modality_image_size: {inertial: 64}
     # the epochs part's choice (results/default/tables/5_epochs_by_size.md, a test checks it): a run on at
-    # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch up to 7 classes; inertial,
-    # scaled per sensor, 1 at 3 and 3 up to 11; fused 3 at 3 and 10 above), every other run the recipe's 10.
-    # Measured on the trunk features (evaluate_on); on the embedding it had been inertial 1 up to 7, fused
-    # 10 up to 7 and 3 at 11
+    # most K auxiliary classes trains the epochs given for K (skeleton 1 epoch at 3 classes; inertial 1 at 3
+    # and 3 at 11; fused the recipe's 10 throughout), every other run the recipe's 10. Measured on the third
+    # stage's features (evaluate_on), which lose less to longer training than the trunk's output did: there
+    # it had been skeleton 1 epoch up to 7 classes, inertial 1 at 3 and 3 up to 11, fused 3 at 3
     epochs_by_auxiliary:
-      skeleton: {3: 1, 7: 1, 11: 10}
-      inertial: {3: 1, 7: 3, 11: 3}
-      fused: {3: 3, 7: 10, 11: 10}
+      skeleton: {3: 1, 7: 10, 11: 10}
+      inertial: {3: 1, 7: 10, 11: 3}
+      fused: {3: 10, 7: 10, 11: 10}
   # the fused scaling and the inertial images' size and scaling with the search's choice (base: modality_search*)
   # (its runs train 15 classes, past every K of epochs_by_auxiliary, which it therefore leaves empty)
   modality: {<<: *train, tables: [], modality_search: true, epochs_by_auxiliary: {}}  # 8 min
