@@ -97,8 +97,9 @@ m_per_class: 4                 # samples per class in a batch (MPerClassSampler;
 selection: last                # "last": final epoch (the thesis); "val": best on held-out auxiliary classes
 val_classes: 4                 # auxiliary classes held out where selection is "val"
 recalibrate_bn: true           # recompute batch-norm statistics on the auxiliary images (short CPU runs)
-evaluate_on: embedding         # what the 1-NN compares: the embedding (the thesis) or "trunk", the pooled trunk
-                               # features before the perceptron (the default's training parts: their comment)
+evaluate_on: embedding         # what the 1-NN compares: the embedding (the thesis), "trunk", the pooled trunk
+                               # features before the perceptron, or "trunk.<submodule>", one stage of the trunk
+                               # pooled over space (the default's training parts: trunk.layer3, their comment)
 utd_per_class: null            # null: every UTD-MHAD sample (32 per class)
 ntu_scale: 0.01                # NTU-120 stand-in size as a fraction of the release (about 10 per class)
 ntu_per_class: 6               # NTU-120 samples per class (the exemplars always kept); null: all
