@@ -53,7 +53,11 @@ skeleton classes at the recipe's 10 epochs. The concatenations add nothing to ``
 and the flattened stages, which keep the image's layout as the pixels do, lead ``l3`` by a further
 1.5 +- 0.9 SE (``flat2``, same runs): within one standard error, so notebook 04 reads the simpler,
 size-independent pooled stage (``evaluate_on: trunk.layer3``). With 3-7 classes no stage beats the
-images' own pixels.
+images' own pixels. The search's ResNet candidates scored on ``l3`` from the same runs (15 train / 8 held
+out, draws 0-5, the search's regime; embedding -> ``l3``): 32 px 3 epochs 69.3 -> 74.3, 10 epochs 72.2 ->
+78.1, 20 epochs 73.4 -> 78.2 (paired to 10: +0.1), 64 px 20 epochs 68.6 -> 76.3: on ``l3`` the
+one-standard-error rule keeps the 10-epoch recipe the search chose on the embedding, so the search part
+need not move to ``l3`` for its choice to hold.
 
 A recipe's ``metric_loss``, ``miner``, ``alpha`` and ``beta`` go to the spec (``OneShotSpec``), where
 the library takes them: as recipe fields, ``one_shot.spec_config`` replaced them with SL-DML's own
