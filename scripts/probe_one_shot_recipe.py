@@ -278,13 +278,21 @@ if args.trunk_features:
             ds = SignalImageDataset(images, np.zeros(int(max(idx)) + 1, dtype=np.int64), idx,
                                     image_size=config.image_size, normalize=config.normalize)
             out = {k: [] for k in (1, 2, 3, 4, -1, -2, -3, -4)}
-            trunk.eval()
-            for x, _, _ in torch.utils.data.DataLoader(ds, batch_size=64):
-                h = trunk.maxpool(trunk.relu(trunk.bn1(trunk.conv1(x))))
-                for k in (1, 2, 3, 4):
-                    h = getattr(trunk, f"layer{k}")(h)
+
+            def keep(k):  # one forward of the whole trunk gives all four stages (as StageFeatures, one each)
+                def hook(module, inputs, h):
                     out[k].append(F.normalize(h.mean((2, 3)), dim=1))
                     out[-k].append(F.normalize(h.flatten(1), dim=1))  # no pooling: the stage's layout kept
+                return getattr(trunk, f"layer{k}").register_forward_hook(hook)
+
+            hooks = [keep(k) for k in (1, 2, 3, 4)]
+            trunk.eval()
+            try:
+                for x, _, _ in torch.utils.data.DataLoader(ds, batch_size=64):
+                    trunk(x)
+            finally:
+                for h in hooks:
+                    h.remove()
             return {k: torch.cat(v) for k, v in out.items()}
 
         labels_ = np.asarray(labels)
