@@ -100,6 +100,8 @@ recalibrate_bn: true           # recompute batch-norm statistics on the auxiliar
 evaluate_on: embedding         # what the 1-NN compares: the embedding (the thesis), "trunk", the pooled trunk
                                # features before the perceptron, or "trunk.<submodule>", one stage of the trunk
                                # pooled over space (the default's training parts: trunk.layer3, their comment)
+report_readouts: []            # read-outs also scored on each Table 5.3-5.5 model, for the report only (table
+                               # <tables>_readouts): the cells are evaluate_on's, chosen beforehand, never these
 utd_per_class: null            # null: every UTD-MHAD sample (32 per class)
 ntu_scale: 0.01                # NTU-120 stand-in size as a fraction of the release (about 10 per class)
 ntu_per_class: 6               # NTU-120 samples per class (the exemplars always kept); null: all

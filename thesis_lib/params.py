@@ -211,6 +211,7 @@ class OneShotDml(NotebookParams):
     val_classes: int
     recalibrate_bn: bool
     evaluate_on: str  # "embedding", "trunk" or "trunk.<submodule>": what the 1-NN compares (MetricLearningConfig checks it)
+    report_readouts: list[str]  # read-outs scored beside evaluate_on on the same models, reported only (same forms)
     utd_per_class: int | None
     ntu_scale: float
     ntu_per_class: int | None

@@ -17,3 +17,4 @@ epochs_search_sizes: [21]      # the epochs search's code, once (2 classes held 
 epochs_search_candidates: [1]
 epochs_search_modalities: [skeleton]
 evaluate_on: trunk.layer3      # the default's training parts' evaluation, so CI runs it
+report_readouts: [embedding]   # the default's read-out table, so CI runs it

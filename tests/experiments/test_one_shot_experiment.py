@@ -498,3 +498,29 @@ def test_default_parts_train_with_the_recipe_and_scaling_the_committed_search_ch
     assert parts["search"]["tables"] == parts["modality"]["tables"] == parts["epochs"]["tables"] == []
     assert [name for name, p in parts.items() if p["modality_search"]] == ["modality"]
     assert sorted(t for name in TRAINING_PARTS for t in parts[name]["tables"]) == sorted(whole)
+
+
+def test_the_readout_table_averages_each_readout_over_seeds_and_marks_the_cells(tmp_path, monkeypatch):
+    ds = _synthetic_utd(tmp_path)
+    spec = dml.TABLE_SPECS["5.3"][0]
+    cfg = dataclasses.replace(TINY, evaluate_on="trunk", report_on=("embedding",))
+    res = dml.run(spec, ds, dml.RunSettings(cfg, image_size=16), seeds=(0, 1))
+    assert [r.readouts["trunk"] for r in res.runs] == res.accuracies  # the cell's read-out is the cell
+    by_layer = res.readouts
+    assert list(by_layer) == ["trunk", "embedding"] and all(len(v) == 2 for v in by_layer.values())
+    layers = dml.readout_layers({spec: res})
+    header = dml.readout_header(layers, "trunk")
+    assert header[4:6] == ("trunk (the cell)", "embedding")
+    (row,) = dml.readout_rows({spec: res}, load_tables(), layers)
+    assert len(row) == len(header) and row[:3] == [spec.table, spec.row, spec.column]
+    assert row[3] == 92.7  # the printed cell, beside
+    assert row[4] == round(100 * np.mean(res.accuracies), 1)
+    assert row[5] == round(100 * np.mean(by_layer["embedding"]), 1) and row[-2:] == [2, "synthetic"]
+    # the searches and the class draws score the compared read-out alone (the others are for the tables)
+    seen, fit = [], dml.fit_spec
+    monkeypatch.setattr(dml, "fit_spec", lambda *a, **k: seen.append(a[4].report_on) or fit(*a, **k))
+    dml.recipe_search(spec, ds, dml.RunSettings(cfg, image_size=16), [dml.Recipe("r", image_size=16, epochs=1)],
+                      val_classes=3)
+    assert seen == [()]
+    draws = dml.class_draws(spec, ds, dml.RunSettings(cfg, image_size=16), [0])
+    assert list(draws.runs[0].readouts) == ["trunk"]

@@ -5,7 +5,8 @@ import torch
 from torch import nn
 from torchvision import models as tvm
 
-from thesis_lib.models.embedder import Embedder, build_trunk, describe_trunk, is_representation_layer, strip_head
+from thesis_lib.models.embedder import (Embedder, StageFeatures, build_trunk, describe_trunk, is_representation_layer,
+                                       strip_head)
 
 
 def test_resnet18_embedder_shapes_and_ntu_sized_head():
@@ -86,3 +87,18 @@ def test_a_trunk_stage_representation_is_that_stage_output_pooled_over_space():
     with pytest.raises(ValueError, match="no submodule 'layer9'.*layer4"):
         model.representation("trunk.layer9")
     assert is_representation_layer("trunk.layer3") and not is_representation_layer("trunk.")
+
+
+def test_a_stage_the_trunk_never_runs_is_a_clear_error_not_an_index_error():
+    class Trunk(torch.nn.Module):  # holds a submodule that its forward skips
+        def __init__(self):
+            super().__init__()
+            self.used, self.unused = torch.nn.Conv2d(3, 4, 3), torch.nn.Conv2d(3, 4, 3)
+
+        def forward(self, x):
+            return self.used(x).mean((2, 3))
+
+    stage = StageFeatures(Trunk(), "unused")
+    with pytest.raises(RuntimeError, match="never ran its submodule 'unused'"):
+        stage(torch.rand(1, 3, 8, 8))
+    assert StageFeatures(Trunk(), "used")(torch.rand(1, 3, 8, 8)).shape == (1, 4)

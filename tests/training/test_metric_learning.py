@@ -204,3 +204,23 @@ def test_benchmark_cli(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["size"] == 32 and out["batch_size"] == 8 and out["images_per_s"] > 0
     assert (out["trunk"], out["metric_loss"], out["miner"]) == ("resnet18 (random)", "multi_similarity", "multi_similarity")
+
+
+def test_the_reported_readouts_score_the_same_model_and_leave_the_cell_as_evaluate_on(stripes):
+    images, y, s, t, split = stripes
+    plain = fit_and_evaluate(images, y, split, fast_config(max_epochs=1, evaluate_on="trunk"))
+    config = fast_config(max_epochs=1, evaluate_on="trunk", report_on=["embedding", "trunk", "trunk.5"])
+    torch.manual_seed(config.seed)
+    model = build_embedder(config, len(split.auxiliary_classes))
+    run = fit_and_evaluate(images, y, split, config, model=model)
+    # the extra read-outs change neither the training nor the cell
+    assert run.accuracy == plain.accuracy and run.history == plain.history
+    assert list(run.readouts) == ["trunk", "embedding", "trunk.5"]  # the cell's first, each once
+    assert run.readouts["trunk"] == run.accuracy
+    assert run.readouts["embedding"] == evaluate_split(model, images, y, split, batch_size=64).accuracy
+    assert run.readouts["trunk.5"] == evaluate_split(model.representation("trunk.5"), images, y, split).accuracy
+    assert run.summary()["readouts"] == run.readouts and config.report_on == ("embedding", "trunk", "trunk.5")
+    default = fit_and_evaluate(images, y, split, fast_config(max_epochs=1))
+    assert default.readouts == {"embedding": default.accuracy}  # nothing asked: the cell's read-out alone
+    with pytest.raises(ValueError, match="report_on"):
+        fast_config(report_on=("head",))

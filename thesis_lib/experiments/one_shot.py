@@ -594,6 +594,15 @@ class SpecResult:
     def chance(self) -> float:
         return 1.0 / len(self.split.evaluation_classes)
 
+    @property
+    def readouts(self) -> dict[str, list[float]]:
+        """One-shot accuracy per seed by read-out (``MetricLearningConfig.report_on``), the cell's first."""
+        out: dict[str, list[float]] = {}
+        for r in self.runs:
+            for layer, acc in r.readouts.items():
+                out.setdefault(layer, []).append(acc)
+        return out
+
 
 def _augment(spec: OneShotSpec):
     if not spec.rotation:
@@ -710,8 +719,9 @@ def class_draws(spec: OneShotSpec, dataset, settings: RunSettings, draws: Sequen
     accs, runs, t0 = [], [], time.perf_counter()
     for d in draws:
         split = protocols.random_class_split(*utd_arrays(dataset), spec.n_auxiliary, int(d), modality=spec.modality)
-        r = run(spec, dataset, dataclasses.replace(settings, keep_embeddings=False), seeds=(seed,), bank=bank,
-                split=split)
+        plain = dataclasses.replace(settings, keep_embeddings=False,
+                                    config=dataclasses.replace(settings.config, report_on=()))
+        r = run(spec, dataset, plain, seeds=(seed,), bank=bank, split=split)
         accs += r.accuracies
         runs += r.runs
     return SpecResult(spec, accs, runs, split, dataset.source, "; ".join(dict.fromkeys(selection_summary(r.selection) for r in runs)),
@@ -807,7 +817,8 @@ def recipe_search(spec: OneShotSpec, dataset, settings: RunSettings, recipes: Se
             images = bank.images(spec.modality, spec.kind, s.image_size_for(spec.modality),
                                  np.concatenate([val.auxiliary, val.queries, val.references]), s.fused_scaling,
                                  s.inertial_scaling)
-            cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last")
+            # final epoch, and no read-outs beside the one compared (they are for the tables' report)
+            cfg = dataclasses.replace(spec_config(spec, s, s.config.seed), selection="last", report_on=())
             run_, _ = fit_spec(spec, images, labels, val, cfg)  # val: auxiliary = the rest, evaluation = held out
             accs.append(run_.accuracy)
         out.append(SearchResult(recipe, accs, time.perf_counter() - t0, describe(s.config), 1.0 / val_classes))
@@ -1002,6 +1013,32 @@ def vs_thesis(results: Mapping[OneShotSpec, SpecResult], thesis_tables) -> list[
     return rows
 
 
+def readout_header(layers: Sequence[str], chosen: str) -> tuple[str, ...]:
+    """The header of :func:`readout_rows`: one column per read-out, the cell's marked."""
+    return ("table", "row", "column", "thesis",
+            *(f"{layer} (the cell)" if layer == chosen else layer for layer in layers), "seeds", "source")
+
+
+def readout_layers(results: Mapping[OneShotSpec, SpecResult]) -> list[str]:
+    """The read-outs the results were scored on, in order (the cell's first)."""
+    return list(dict.fromkeys(layer for r in results.values() for layer in r.readouts))
+
+
+def readout_rows(results: Mapping[OneShotSpec, SpecResult], thesis_tables, layers: Sequence[str]) -> list[list]:
+    """Each cell's trained models read at each of ``layers``: mean one-shot accuracy over seeds (%).
+
+    A report, not a choice: the cell is the read-out chosen beforehand on held-out auxiliary classes.
+    Where inter-modal transfer (Table 5.5) has no held-out data to choose on, it shows what hangs on it."""
+    rows = []
+    for s, r in results.items():
+        t = thesis_tables.get(s.table)
+        by_layer = r.readouts
+        rows.append([s.table, s.row, s.column, t.cell(s.row, s.column) if t is not None else None,
+                     *(round(percent(mean_std(by_layer[layer])[0]), 1) if layer in by_layer else None
+                       for layer in layers), len(r.accuracies), r.source])
+    return rows
+
+
 DRAW_HEADER = ("row", "column", "fixed rule", "fixed std", "fixed seeds", "draws mean", "draws std", "draws min",
                "draws max", "draws", "source")
 
@@ -1107,5 +1144,5 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "inertial_scaling_search", "best_inertial_scaling", "image_size_search",
            "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size", "epochs_search", "best_epochs", "epochs_rule",
            "EPOCHS_HEADER", "epochs_rows",
-           "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis",
+           "search_rows", "best_recipe", "cells", "not_regenerated_rows", "VS_HEADER", "vs_thesis", "readout_header", "readout_layers", "readout_rows",
            "DRAW_HEADER", "draw_rows", "UMAP_FIGURES", "umap_figures", "auxiliary_curves", "auxiliary_figure", "thesis_curves"]

@@ -125,14 +125,14 @@ class Embedder(nn.Module):
         ``"embedding"`` (this embedder, the thesis), ``"trunk"`` (the pooled trunk features before the
         perceptron) or ``"trunk.<name>"`` (the trunk's submodule ``<name>``, e.g. a ResNet's ``layer3``,
         its output averaged over space: :class:`StageFeatures`)."""
+        if not is_representation_layer(layer):
+            raise ValueError(f"representation layer must be one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
+                             f"not {layer!r}")
         if layer == "embedding":
             return self
         if layer == "trunk":
             return nn.Sequential(self.trunk, nn.Flatten(1))
-        if layer.startswith("trunk."):
-            return StageFeatures(self.trunk, layer[len("trunk."):])
-        raise ValueError(f"representation layer must be one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
-                         f"not {layer!r}")
+        return StageFeatures(self.trunk, layer[len(STAGE_PREFIX):])
 
 
 class StageFeatures(nn.Module):
@@ -161,6 +161,9 @@ class StageFeatures(nn.Module):
             self.trunk(x)
         finally:
             hook.remove()
+        if not kept:  # e.g. a submodule the trunk holds but its forward never calls
+            raise RuntimeError(f"the trunk ({type(self.trunk).__name__}) never ran its submodule {self.name!r} "
+                               f"in forward, so it has no features to give")
         out = kept[-1]
         return (out.mean(dim=tuple(range(2, out.dim()))) if out.dim() > 2 else out).flatten(1)
 
@@ -168,11 +171,12 @@ class StageFeatures(nn.Module):
 #: Where one-shot evaluation reads an :class:`Embedder`: its embedding (the thesis) or its trunk features;
 #: ``"trunk.<submodule>"`` reads one stage of the trunk (:class:`StageFeatures`).
 REPRESENTATION_LAYERS = ("embedding", "trunk")
+STAGE_PREFIX = "trunk."
 
 
 def is_representation_layer(layer: str) -> bool:
     """Whether ``layer`` names a representation :meth:`Embedder.representation` can give."""
-    return layer in REPRESENTATION_LAYERS or (layer.startswith("trunk.") and len(layer) > len("trunk."))
+    return layer in REPRESENTATION_LAYERS or (layer.startswith(STAGE_PREFIX) and len(layer) > len(STAGE_PREFIX))
 
 
 def describe_trunk(trunk: Trunk, weights_path: str | Path | None = None) -> str:

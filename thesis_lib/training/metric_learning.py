@@ -92,6 +92,9 @@ class MetricLearningConfig:
     # Chen et al. 2020, SimCLR, read their representation before it), or "trunk.<submodule>", one stage
     # of the trunk pooled over space (e.g. "trunk.layer3" of a ResNet: models.embedder.StageFeatures)
     evaluate_on: str = "embedding"
+    # read-outs scored beside ``evaluate_on`` on the same trained model, for the report only: the cell is
+    # ``evaluate_on``'s, chosen beforehand on held-out auxiliary classes, never on these scores
+    report_on: tuple[str, ...] = ()
     recalibrate_bn: bool = False  # recompute batch-norm statistics on the training images before evaluation
     gradient_clip_val: float | None = None
     precision: str = "auto"  # "auto": 16-mixed on GPU, 32-true on CPU
@@ -115,9 +118,11 @@ class MetricLearningConfig:
             raise ValueError("selection must be 'last' or 'val'")
         if self.batch_size % self.m_per_class:
             raise ValueError("batch_size must be a multiple of m_per_class")
-        if not is_representation_layer(self.evaluate_on):
-            raise ValueError(f"evaluate_on must be one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
-                             f"not {self.evaluate_on!r}")
+        for name, layer in [("evaluate_on", self.evaluate_on), *(("report_on", r) for r in self.report_on)]:
+            if not is_representation_layer(layer):
+                raise ValueError(f"{name} must name one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
+                                 f"not {layer!r}")
+        object.__setattr__(self, "report_on", tuple(self.report_on))  # a list from params is hashable after
 
     @classmethod
     def sl_dml(cls, **changes) -> "MetricLearningConfig":
@@ -375,12 +380,14 @@ class OneShotRunResult:
     precision: str
     log_dir: str | None
     history: list[dict] = field(default_factory=list)
+    # one-shot accuracy by read-out (``MetricLearningConfig.report_on``), ``accuracy``'s first
+    readouts: dict[str, float] = field(default_factory=dict)
 
     def summary(self) -> dict:
         return {"accuracy": self.accuracy, "split": self.split, "selection": self.selection,
                 "selected_epoch": self.selected_epoch, "epochs_trained": self.epochs_trained, "trunk": self.trunk,
                 "fit_seconds": self.fit_seconds, "precision": self.precision, "n_queries": self.result.n_queries,
-                "n_classes": self.result.n_classes}
+                "n_classes": self.result.n_classes, "readouts": self.readouts}
 
 
 @contextlib.contextmanager
@@ -484,15 +491,23 @@ def fit_and_evaluate(images, labels, split: OneShotSplit, config: MetricLearning
     if config.evaluate_on != "embedding":
         selection += f", one-shot on the {config.evaluate_on} features"
     # the one and only evaluation of the evaluation classes
+    eval_kw = dict(batch_size=max(config.batch_size, 64), image_size=config.image_size, normalize=config.normalize,
+                   normalize_embeddings=config.normalize_embeddings)
     result = evaluate_split(representation(module.model, config.evaluate_on), images if eval_images is None else eval_images,
-                            labels, split,
-                            batch_size=max(config.batch_size, 64), image_size=config.image_size,
-                            normalize=config.normalize, normalize_embeddings=config.normalize_embeddings)
+                            labels, split, **eval_kw)
+    # the other read-outs of the same model, reported beside the cell and never used to choose anything
+    readouts = {config.evaluate_on: result.accuracy}
+    for layer in dict.fromkeys(config.report_on):
+        if layer not in readouts:
+            readouts[layer] = evaluate_split(representation(module.model, layer),
+                                             images if eval_images is None else eval_images, labels, split,
+                                             **eval_kw).accuracy
     run = OneShotRunResult(accuracy=result.accuracy, result=result, split=split.name, selection=selection,
                            selected_epoch=selected, epochs_trained=epochs,
                            trunk=trunk,
                            fit_seconds=fit_seconds, precision=precision,
-                           log_dir=None if log_dir is None else str(base / run_name), history=recorder.history)
+                           log_dir=None if log_dir is None else str(base / run_name), history=recorder.history,
+                           readouts=readouts)
     if log_dir is not None and trainer.is_global_zero:
         path = base / run_name / "result.json"
         path.parent.mkdir(parents=True, exist_ok=True)
