@@ -19,7 +19,7 @@ seed: 0                        # seeds the class draws, the validation carve-out
 require_real: false            # true: an absent dataset is an error instead of a synthetic stand-in
 part: null                     # the runner sets it from a profile's `parts`
 allow_synthetic: true          # NTU-120 skeletons are absent here: run its stand-in (marked synthetic)
-tables: ["5.1", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.10"]  # 5.2 and 5.9 (NTU stand-in ablations, 30 runs) only in thesis
+tables: ["5.1", "5.2", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10"]  # every Chapter-5 table
 rows_per_table: null           # null: every row of each table
 seeds: [0, 1, 2]               # seeds of Table 5.3's skeleton column (mean and std, as the thesis)
 other_seeds: [0]               # one seed elsewhere (CPU budget)

@@ -60,4 +60,5 @@ parts:
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
   # real UTD-MHAD, inter-joint and inter-modal, three seeds and the read-out table (as utd)
   transfer: {<<: *train, tables: ["5.4", "5.5"], other_seeds: [0, 1, 2], report_readouts: [embedding, trunk]}
-  ntu: {<<: *train, tables: ["5.1", "5.6", "5.7", "5.8", "5.10"]}  # NTU-120 stand-in + Table 5.6 status, 14 min
+  # NTU-120 stand-in (every NTU table, marked synthetic, the loss ablations 5.2 and 5.9 included) + Table 5.6 status
+  ntu: {<<: *train, tables: ["5.1", "5.2", "5.6", "5.7", "5.8", "5.9", "5.10"]}
