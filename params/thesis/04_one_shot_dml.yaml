@@ -6,7 +6,6 @@
 profile: thesis
 require_real: true
 allow_synthetic: false
-tables: ["5.1", "5.2", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10"]
 other_seeds: [0, 1, 2]
 recipes: []                    # no search: the thesis's recipe
 fused_scaling: whole_image     # §3.3.2 / §5.5.3 as printed: the fused image scaled as a whole
