@@ -1,5 +1,5 @@
 # Notebook 04 (Chapter 5, Tables 5.1-5.10): every parameter with its default, i.e. the `default`
-# profile, which runs in six parts (params/default/04_one_shot_dml.yaml): the recipe search, the
+# profile, which runs in seven parts (params/default/04_one_shot_dml.yaml): the recipe search, the
 # modality tables (fused scaling, inertial size and scaling) and the epochs by auxiliary-set size once
 # each, then the UTD-MHAD tables and the NTU-120 stand-in tables with what they chose, written there
 # (trunk, image_size, epochs, epochs_by_auxiliary, fused_scaling, ...) so that no part repeats a search.
@@ -23,8 +23,9 @@ tables: ["5.1", "5.2", "5.3", "5.4", "5.5", "5.6", "5.7", "5.8", "5.9", "5.10"] 
 rows_per_table: null           # null: every row of each table
 seeds: [0, 1, 2]               # seeds of Table 5.3's skeleton column (mean and std, as the thesis)
 other_seeds: [0]               # one seed elsewhere (CPU budget)
-draws: [0, 1, 2]               # random class draws of Table 5.3 (random_class_split seeds)
-draw_columns: ["Skl."]         # the Table 5.3 columns that get the draws
+draws: [0, 1, 2]               # random class draws (one_shot.draw_split seeds) beside the fixed class rule
+draw_tables: ["5.3", "5.4"]    # the tables whose cells with a class choice get the draws (5.4: its 6/6 rows)
+draw_columns: ["Skl.", "Inertial", "Fused", "Accuracy"]  # ... in these columns (5.4's is "Accuracy")
 # Recipe search (notebook section "Recipe search"): SL-DML on Table 5.3's auxiliary actions 1-23
 # less 8 held out, one-shot accuracy on those 8 (chance 12.5 %), 3 held-out draws; the best mean
 # trains every table of the same run (the default's parts run the search alone and train with the

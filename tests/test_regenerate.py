@@ -127,6 +127,47 @@ def test_a_notebook_in_parts_runs_records_and_skips_each_part_on_its_own(tmp_pat
     assert "notebooks/01_parted.a.ipynb" in report and "01_parted.b" not in report
 
 
+def _manifest(root, name, outputs):
+    (root / "manifest").mkdir(parents=True, exist_ok=True)
+    (root / "manifest" / f"{name}.json").write_text(json.dumps({"outputs": {o: {} for o in outputs}}))
+
+
+def test_output_collisions_name_the_other_run_and_the_shared_files(tmp_path):
+    _manifest(tmp_path, "04_x.a", ["tables/t.md", "tables/t.csv", "tables/a.md"])
+    _manifest(tmp_path, "04_x.b", ["tables/t.md", "tables/t.csv", "tables/b.md"])
+    _manifest(tmp_path, "04_x.c", ["tables/c.md"])
+    job = rg._make_job(tmp_path / "04_x.ipynb", "smoke", tmp_path, "a", {})
+    assert rg.output_collisions(job, tmp_path) == {"04_x.b": ["tables/t.csv", "tables/t.md"]}
+    # a run still to finish in this call has its previous manifest: it checks against ours when it finishes
+    assert rg.output_collisions(job, tmp_path, frozenset({"04_x.b"})) == {}
+
+
+SHARED = PARTED + """
+out.table("shared" + (f"_{part}" if tagged else ""), ["a"], [[1]], source="synthetic")
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("workers", [1, 2])
+def test_two_parts_writing_one_output_fail_unrecorded_until_one_is_renamed(tmp_path, monkeypatch, workers):
+    nbdir = tmp_path / "nbs"
+    _parted_notebook(nbdir, "tagged = False\n" + SHARED, monkeypatch, ("a", "b"))
+    base = tmp_path / "results"
+    root = base / "smoke"
+    with pytest.raises(rg.NotebookFailed, match=r"01_parted\.[ab] writes what another run also writes.*"
+                                                 r"01_parted\.[ab]: tables/shared\.csv"):
+        rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, workers=workers)
+    # the first to finish is recorded; the one that clashed with it is not, so it runs again next time
+    marks = [bool(json.loads((root / ".state" / f"01_parted.{p}.json").read_text())["fingerprint"]) for p in "ab"]
+    assert sorted(marks) == [False, True]
+    assert [(root / "records" / f"01_parted.{p}.json").exists() for p in "ab"] == marks
+    _parted_notebook(nbdir, "tagged = True\n" + SHARED, monkeypatch, ("a", "b"))
+    rg.regenerate("smoke", base=base, notebook_dir=nbdir, progress=False, workers=workers)
+    assert all((root / "records" / f"01_parted.{p}.json").exists() for p in "ab")
+    assert (root / "tables" / "shared_a.csv").exists() and (root / "tables" / "shared_b.csv").exists()
+    assert not (root / "tables" / "shared.csv").exists()
+
+
 def test_obsolete_runs_are_found_and_only_their_unclaimed_outputs_removed(tmp_path, monkeypatch, capsys):
     nb = tmp_path / "03_x.ipynb"
     _notebook(nb, "pass")

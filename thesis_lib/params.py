@@ -183,8 +183,9 @@ class OneShotDml(NotebookParams):
     rows_per_table: int | None  # the first n rows of each table (None: all)
     seeds: list[int]  # seeds of Table 5.3's skeleton column (mean and std over them)
     other_seeds: list[int]  # seeds of every other cell
-    draws: list[int]  # random class draws of Table 5.3 beside the fixed rule
-    draw_columns: list[str]  # the Table 5.3 columns that get the draws
+    draws: list[int]  # random class draws (one_shot.draw_split seeds) beside the fixed rule
+    draw_tables: list[Literal["5.3", "5.4"]]  # the tables whose cells with a class choice get the draws
+    draw_columns: list[str]  # the columns of those tables that get them
     recipes: list[dict[str, Any]]  # candidate CPU recipes (one_shot.Recipe fields); []: the fixed recipe
     search_val_classes: int  # auxiliary classes held out per search draw
     search_draws: list[int]  # held-out class draws of the search

@@ -44,7 +44,10 @@ parts would run, without them, is refused. A run that is no job any more (a part
 removed, a notebook split differently) leaves outputs that the report would count beside the
 current ones: once a run of its notebook succeeds, they are removed (:func:`remove_obsolete`), and
 ``--dry-run`` names them. Likewise a job's rerun starts by removing its previous run's outputs
-(:func:`clear_previous_outputs`), so none that it no longer writes outlives it.
+(:func:`clear_previous_outputs`), so none that it no longer writes outlives it. Two runs that
+write the same output would overwrite each other unseen (the report would keep one): a job whose
+outputs another run's manifest also lists fails (:func:`output_collisions`) and is not recorded as
+current, so the clash is named until one of them writes under a name of its own.
 
 At once. ``--jobs N`` (``workers``) runs up to N jobs side by side, each in a worker process of
 its own (:func:`_run_at_once`), with ``OMP_NUM_THREADS`` threads per kernel; the jobs are
@@ -90,6 +93,10 @@ INLINE_BACKEND = "module://matplotlib_inline.backend_inline"
 
 class NotebookFailed(RuntimeError):
     """A notebook cell raised; the message names the notebook and the cell."""
+
+
+class OutputCollision(NotebookFailed):
+    """A job wrote an output that another run's manifest also lists; the message names both and the files."""
 
 
 class DataMissing(RuntimeError):
@@ -391,6 +398,21 @@ def _outputs(manifest: Path) -> set[str]:
     return set(_read_record(manifest).get("outputs", {}))
 
 
+def claimed_outputs(root: Path) -> set[str]:
+    """Every output that some run's manifest under ``root`` lists."""
+    return set().union(*(_outputs(m) for m in (root / "manifest").glob("*.json")))
+
+
+def remove_unclaimed(before: set[str], root: Path) -> list[Path]:
+    """Delete the outputs that a manifest listed ``before`` this call and none lists now. A job's rerun
+    keeps an old output that another run's old manifest lists too (it may have moved there); when
+    both ran side by side, neither claims it afterwards. Returns the paths removed."""
+    removed = [root / rel for rel in sorted(before - claimed_outputs(root)) if (root / rel).is_file()]
+    for path in removed:
+        path.unlink()
+    return removed
+
+
 def remove_obsolete(names: list[str], jobs: list[Job], root: Path) -> list[Path]:
     """Delete what the runs ``names`` (:func:`obsolete`) wrote: the outputs their manifests list
     that no current job's manifest lists too, their executed notebooks, manifests and records.
@@ -633,6 +655,7 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
     check_pooled(jobs, plan, states)
     check_data([j for j, run in zip(jobs, plan) if run], resolved, data_root)
     todo = [j for j, run in zip(jobs, plan) if run]
+    claimed_before = claimed_outputs(root)
     at_once = min(workers, len(todo)) or 1
     run = _Run(profile, base, root, resolved, {j.name: i for i, j in enumerate(jobs, 1)},
                {j.name: j.last.get("seconds") or j.committed.get("seconds") for j in todo}, at_once)
@@ -651,12 +674,16 @@ def regenerate(profile: str, only: list[str] | None = None, base: str | Path | N
                 run.skipped(job)
                 continue
             run.started(job)
-            run.finished(job, _run_job(job, run, progress))
+            seconds = _execute_job(job, run, progress)
+            _record_job(job, run, seconds, frozenset(j.name for j in todo if j.name not in run.done and j is not job))
+            run.finished(job, seconds)
     # Only after every job succeeded: the outputs of runs that are no job any more go, lest the
     # report pool them with the current ones (a part renamed, or a notebook split differently).
     for name in obsolete(nbs, every, root):
         gone = remove_obsolete([name], every, root)
         print(f"{name}: no such notebook part any more; removed its {len(gone)} file(s)", flush=True)
+    for path in remove_unclaimed(claimed_before, root):
+        print(f"{_relative(path, root)}: an output no run writes any more; removed", flush=True)
     report = compare(profile, base=base)
     print(f"report: {report}", flush=True)
     return report
@@ -713,8 +740,26 @@ def clear_previous_outputs(job: Job, root: Path) -> list[Path]:
     return removed
 
 
-def _run_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
-    """Execute one job and write its records; returns its wall time in seconds."""
+def output_collisions(job: Job, root: Path, unsettled: frozenset[str] = frozenset()) -> dict[str, list[str]]:
+    """``{other run: [outputs]}`` that ``job``'s manifest shares with the manifests of other runs.
+
+    ``unsettled``: the runs still to finish in this call, whose manifests are from their previous run
+    (an output may have moved between parts); each of them is checked against this job's new manifest
+    when it finishes, so every pair is seen once."""
+    mine = root / "manifest" / f"{job.name}.json"
+    outputs = _outputs(mine)
+    found = {}
+    for other in sorted((root / "manifest").glob("*.json")):
+        if other == mine or other.stem in unsettled:
+            continue
+        shared = sorted(outputs & _outputs(other))
+        if shared:
+            found[other.stem] = shared
+    return found
+
+
+def _execute_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
+    """Execute one job (no record yet: :func:`_record_job`); returns its wall time in seconds."""
     # No record while it runs: a kill now must not leave the previous run looking complete.
     atomic_write_bytes(job.state, json.dumps({"fingerprint": None, "seconds": run.estimate.get(job.name)}).encode())
     clear_previous_outputs(job, run.root)
@@ -724,12 +769,22 @@ def _run_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
               "data_root": _relative(run.data_root, job.nb.parent)}
     t0 = time.perf_counter()
     execute(job.nb, run.profile, run.base, params, progress, job.part, prefix=prefix)
-    seconds = round(time.perf_counter() - t0, 1)
+    return round(time.perf_counter() - t0, 1)
+
+
+def _record_job(job: Job, run: _Run, seconds: float, unsettled: frozenset[str] = frozenset()) -> None:
+    """Record an executed job as current. Raises :class:`OutputCollision` instead, leaving it
+    unrecorded (so it runs again), where it wrote what another run writes (``unsettled``: the runs
+    still to finish in this call, :func:`output_collisions`)."""
+    clashes = output_collisions(job, run.root, unsettled)
+    if clashes:
+        raise OutputCollision(f"{job.name} writes what another run also writes, so one would overwrite the other: "
+                              + "; ".join(f"{other}: {', '.join(files)}" for other, files in clashes.items())
+                              + ". Give one of them its own output names (e.g. the part's `tag`).")
     digests = inputs(job, run.profile, run.root, run.data_root)
     atomic_write_bytes(job.state, json.dumps({"fingerprint": fingerprint(job, run.profile, run.root, run.data_root),
                                               "seconds": seconds, "inputs": digests}).encode())
     write_record(job, digests, seconds)
-    return seconds
 
 
 #: The variable that sets a kernel's CPU threads: torch's intra-op pool and OpenBLAS read it.
@@ -773,14 +828,18 @@ def _run_at_once(run: _Run, todo: list[Job], threads: int | None = None) -> None
                 job = ready[0]
                 pending.remove(job)
                 run.started(job)
-                running[pool.submit(_run_job, job, run, False, f"{job.name}: ")] = job
+                running[pool.submit(_execute_job, job, run, False, f"{job.name}: ")] = job
             if not running:
                 break
             finished, _ = wait(running, return_when=FIRST_COMPLETED)
             for future in finished:
                 job = running.pop(future)
                 try:
-                    run.finished(job, future.result())
+                    seconds = future.result()
+                    # recorded here, where every job's progress is known: the ones still running or
+                    # pending check their outputs against this one's when they finish
+                    _record_job(job, run, seconds, frozenset({j.name for j in pending} | {j.name for j in running.values()}))
+                    run.finished(job, seconds)
                 except Exception as e:  # NotebookFailed names its cell; anything else, e.g. a killed worker
                     failures.append(str(e) if isinstance(e, NotebookFailed) else f"{job.name}: {type(e).__name__}: {e}")
                     print(f"{run.tag(job)}: FAILED ({failures[-1]})", flush=True)
@@ -835,7 +894,10 @@ parts:     a notebook whose profile file has `parts:` runs once per part, as NN_
            part that is no part any more (renamed, removed, or the notebook split differently)
            are removed once a run of its notebook succeeds, lest the report count them
 outputs:   results/<profile>/notebooks/NN_name.ipynb (executed) and NN_name.html (the same, for
-           any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md
+           any browser), tables/, figures/, regenerated/, manifest/, records/, REPORT.md.
+           Two runs (parts) that write the same output fail: the one that finishes second is
+           named with the shared files and not recorded, so it runs again until one of them
+           writes under a name of its own (e.g. a part's `tag`)
 progress:  one line per notebook with its time and the time left (from the previous run), plus
            the notebooks' own progress lines (thesis_lib.progress); figures render inline.
 at once:   --jobs N runs up to N parts side by side, longest first (the parts are independent, so

@@ -1,20 +1,21 @@
-# default (CPU, 2 cores, one thread, in six parts): the base (params/04_one_shot_dml.yaml) is this
+# default (CPU, 2 cores, one thread, in seven parts): the base (params/04_one_shot_dml.yaml) is this
 # profile; its header lists the deviations from the thesis. The searches run once each (`search`: the
 # recipe; `epochs`: the recipe's epochs at 3, 7 and 11 auxiliary classes; `modality`: the fused scaling
 # and the inertial images' size and scaling, with the recipe's choice); the training parts carry their choices. `regenerate --only 04.utd` (or 04.search, 04.modality,
-# 04.epochs, 04.transfer, 04.ntu) reruns one part; each fits in an hour on one core.
+# 04.epochs, 04.draws, 04.transfer, 04.ntu) reruns one part; each fits in an hour on one core.
 profile: default
 threads: 1                     # one thread: measured that way, and leaves a core for a second job
 parts:
-  search: {tables: [], epochs_search_sizes: [], modality_search: false}  # the recipe search, 54 min (1 h 16 min with the next
+  search: {tables: [], draw_tables: [], epochs_search_sizes: [], modality_search: false}  # the recipe search, 54 min (1 h 16 min with the next
   # part's tables, before they had a part of their own)
   # The training parts carry the search's choice (results/default/tables/5_recipe_search.md, a test
   # checks it): "ResNet-18 random, 32 px, 10 ep", the best mean over six held-out draws (70.4 %; the
   # 20-epoch recipe 69.3, paired -1.1 +- 1.4 SE). The base's fixed recipe is what a run without a
   # search trains; it is left as it is, since the search part inherits it and a change would stale it.
-  utd:                             # real UTD-MHAD, Table 5.3 + the class draws and pixel baseline, 38 min
+  utd:                             # real UTD-MHAD, Table 5.3 + its pixel baseline and read-outs
     <<: &train
       tables: ["5.3"]
+      draw_tables: []              # the class draws are the `draws` part's
       recipes: []
       trunk: resnet18
       weights_path: null
@@ -58,6 +59,9 @@ parts:
   modality: {<<: *train, tables: [], modality_search: true, epochs_by_auxiliary: {}}  # 8 min
   # the chosen recipe's epochs at 3, 7 and 11 auxiliary classes (base: epochs_search_*)
   epochs: {<<: *train, tables: [], epochs_search_sizes: [3, 7, 11], epochs_by_auxiliary: {}}
+  # the random class draws of every Table 5.3 cell and of Table 5.4's 6/6 rows (the base's draws), which had
+  # been the skeleton column's alone inside `utd`; its table leaves the fixed rule to utd's and transfer's
+  draws: {<<: *train, tables: [], draw_tables: ["5.3", "5.4"]}
   # real UTD-MHAD, inter-joint and inter-modal, three seeds and the read-out table (as utd)
   transfer: {<<: *train, tables: ["5.4", "5.5"], other_seeds: [0, 1, 2], report_readouts: [embedding, trunk]}
   # NTU-120 stand-in (every NTU table, marked synthetic, the loss ablations 5.2 and 5.9 included) + Table 5.6 status

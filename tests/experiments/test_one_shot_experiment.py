@@ -114,7 +114,34 @@ def test_fixed_rule_and_class_draws_differ(tmp_path):
     d = dml.class_draws(spec, ds, dml.RunSettings(TINY, image_size=16), draws=(0, 1))
     assert len(d.accuracies) == 2
     row = dml.draw_rows({}, {spec: d})[0]
-    assert row[:2] == ["3 train / 24 val", "Skl."] and row[9] == 2
+    assert len(row) == len(dml.DRAW_HEADER)
+    assert row[:3] == ["5.3", "3 train / 24 val", "Skl."] and row[3:6] == [None, None, None] and row[11] == 2
+    assert row[10] == " / ".join(f"{100 * a:.1f}" for a in d.accuracies)
+    fixed = dml.run(spec, ds, dml.RunSettings(TINY, image_size=16), seeds=(0,))
+    assert dml.draw_rows({spec: fixed}, {spec: d})[0][3:6] == [round(100 * fixed.mean, 1), 0.0, 1]
+
+
+def test_class_draws_vary_table_5_4s_six_of_21_wrist_actions_only(tmp_path):
+    ds = _synthetic_utd(tmp_path, per_class=1)
+    by_row = {s.row: s for s in dml.TABLE_SPECS["5.4"]}
+    wrist, thigh = set(range(21)), set(range(21, 27))
+    chosen = [s.row for s in dml.TABLE_SPECS["5.4"] + dml.TABLE_SPECS["5.5"] if dml.has_class_choice(s)]
+    assert chosen == ["6 train / 6 val, Left wrist", "6 train / 6 val, Left leg"]
+    for row, drawn_side in (("6 train / 6 val, Left wrist", "auxiliary"), ("6 train / 6 val, Left leg", "evaluation")):
+        spec = by_row[row]
+        fixed = dml.split_for(spec, ds)
+        splits = [dml.draw_split(spec, ds, d) for d in (0, 1)]
+        for sp in splits:
+            assert not set(sp.auxiliary_classes) & set(sp.evaluation_classes)
+            assert len(sp.auxiliary_classes) == len(sp.evaluation_classes) == 6
+            assert set(sp.auxiliary_classes if drawn_side == "auxiliary" else sp.evaluation_classes) <= wrist
+            assert set(sp.evaluation_classes if drawn_side == "auxiliary" else sp.auxiliary_classes) == thigh
+        side = [getattr(sp, f"{drawn_side}_classes") for sp in [fixed] + splits]
+        assert side[0] == tuple(range(6)) and side[1] != side[2] and side[0] not in side[1:]
+    with pytest.raises(ValueError, match="no class choice"):
+        dml.draw_split(by_row["21 train / 6 val, Left wrist"], ds, 0)
+    # the draws part's cells: every Table 5.3 cell and the two 6/6 rows
+    assert len(dml.draw_specs(["5.3", "5.4"], ["Skl.", "Inertial", "Fused", "Accuracy"])) == 18 + 2
 
 
 def test_fused_scaling_changes_only_the_fused_images(tmp_path):
@@ -434,7 +461,7 @@ def test_umap_figure_marks_references():
     assert labels[:3] == ["a", "b", "c"] and "reference" in labels[-1]
 
 
-TRAINING_PARTS = ("utd", "transfer", "ntu")  # the default's parts after the search
+TRAINING_PARTS = ("utd", "draws", "transfer", "ntu")  # the default's parts after the search
 CARRYING_PARTS = ("modality",) + TRAINING_PARTS  # the parts that train with the search's choice
 
 

@@ -22,9 +22,9 @@ Protocols and the rules the thesis leaves open:
 * UTD-MHAD (Tables 5.3-5.5, real data): :mod:`thesis_lib.data.one_shot` (first K actions
   auxiliary; reference ``s1_t1``; IMU on wrist a1-a21, thigh a22-a27). Table 5.5's inter-modal
   runs train on one modality's images and evaluate on the other's. :func:`class_draws` re-runs a
-  row with the auxiliary classes drawn at random (``random_class_split``), reported beside the
-  fixed rule: the thesis gives no class list, so the spread over draws says how much the choice
-  matters.
+  cell with its classes drawn at random (:func:`draw_split`: Table 5.3's auxiliary actions, Table
+  5.4's 6 of the 21 wrist actions), reported beside the fixed rule: the thesis gives no class list,
+  so the spread over draws says how much the choice matters.
 * NTU RGB+D 120 (Tables 5.1, 5.2, 5.7-5.10): the official 100/20 one-shot protocol
   (:func:`thesis_lib.data.splits.ntu120_one_shot`; auxiliary reduction = the first K auxiliary
   actions). Its sizes are exact from the sample statistics (:func:`ntu_protocol_rows`). Without the
@@ -709,23 +709,50 @@ def run_specs(spec_list: Sequence[OneShotSpec], dataset, settings: RunSettings, 
     return out
 
 
+def has_class_choice(spec: OneShotSpec) -> bool:
+    """Whether ``spec``'s classes are one choice among several, which random draws can vary: Table 5.3's
+    K auxiliary actions, and the Table 5.4 rows that take 6 of the 21 wrist actions. Table 5.4's other
+    rows (every action of both placements) and Table 5.5 (every action) have none."""
+    if spec.protocol == "utd_reduction":
+        return True
+    if spec.protocol == "utd_inter_joint":
+        n_aux, n_eval, placement = protocols.INTER_JOINT_ROWS[spec.inter_joint_row]
+        other = "thigh" if placement == "wrist" else "wrist"
+        return (n_aux < len(protocols.PLACEMENT_CLASSES[placement])
+                or n_eval < len(protocols.PLACEMENT_CLASSES[other]))
+    return False
+
+
+def draw_split(spec: OneShotSpec, dataset, draw: int) -> OneShotSplit:
+    """``spec``'s split with its class choice drawn at random (``numpy.random.default_rng(draw)``): Table
+    5.3's K auxiliary actions (``random_class_split``), or Table 5.4's 6 of the 21 wrist actions."""
+    if not has_class_choice(spec):
+        raise ValueError(f"Table {spec.table} {spec.row} has no class choice to draw (every class of its protocol is used)")
+    if spec.protocol == "utd_reduction":
+        return protocols.random_class_split(*utd_arrays(dataset), spec.n_auxiliary, int(draw), modality=spec.modality)
+    return protocols.inter_joint_row(*utd_arrays(dataset), spec.inter_joint_row, seed=int(draw))
+
+
 def class_draws(spec: OneShotSpec, dataset, settings: RunSettings, draws: Sequence[int], *, seed: int = 0,
                 bank: ImageBank | None = None) -> SpecResult:
-    """A Table 5.3 spec with its K auxiliary classes drawn at random once per draw seed
-    (``random_class_split``), one training seed each: the spread over class choices."""
-    if spec.protocol != "utd_reduction":
-        raise ValueError("class draws are defined for the UTD-MHAD auxiliary reduction (Table 5.3)")
+    """``spec`` with its classes drawn at random once per draw seed (:func:`draw_split`), one training
+    seed each: the spread over class choices. Only the cell's read-out is scored (no ``report_on``)."""
     bank = bank or ImageBank(dataset)
+    plain = dataclasses.replace(settings, keep_embeddings=False,
+                                config=dataclasses.replace(settings.config, report_on=()))
     accs, runs, t0 = [], [], time.perf_counter()
     for d in draws:
-        split = protocols.random_class_split(*utd_arrays(dataset), spec.n_auxiliary, int(d), modality=spec.modality)
-        plain = dataclasses.replace(settings, keep_embeddings=False,
-                                    config=dataclasses.replace(settings.config, report_on=()))
+        split = draw_split(spec, dataset, d)
         r = run(spec, dataset, plain, seeds=(seed,), bank=bank, split=split)
         accs += r.accuracies
         runs += r.runs
     return SpecResult(spec, accs, runs, split, dataset.source, "; ".join(dict.fromkeys(selection_summary(r.selection) for r in runs)),
                       time.perf_counter() - t0)
+
+
+def draw_specs(tables: Sequence[str], columns: Sequence[str], *, rows: int | None = None) -> list[OneShotSpec]:
+    """The cells of ``tables`` in ``columns`` that have a class choice (:func:`has_class_choice`)."""
+    return [s for s in specs(tables, rows=rows) if s.column in columns and has_class_choice(s)]
 
 
 # -- recipe search (CPU profiles) -----------------------------------------------------------------
@@ -1039,20 +1066,21 @@ def readout_rows(results: Mapping[OneShotSpec, SpecResult], thesis_tables, layer
     return rows
 
 
-DRAW_HEADER = ("row", "column", "fixed rule", "fixed std", "fixed seeds", "draws mean", "draws std", "draws min",
-               "draws max", "draws", "source")
+DRAW_HEADER = ("table", "row", "column", "fixed rule", "fixed std", "fixed seeds", "draws mean", "draws std",
+               "draws min", "draws max", "per draw", "draws", "source")
 
 
 def draw_rows(fixed: Mapping[OneShotSpec, SpecResult], draws: Mapping[OneShotSpec, SpecResult]) -> list[list]:
-    """The fixed class rule beside the random class draws, per spec (%)."""
+    """The fixed class rule beside the random class draws, per spec (%); the fixed columns stay empty
+    where ``fixed`` lacks the spec (its cell trained in another part of a split run)."""
     rows = []
     for s, d in draws.items():
         f = fixed.get(s)
-        a = np.asarray(d.accuracies)
-        rows.append([s.row, s.column, None if f is None else round(percent(f.mean), 1),
+        a = [percent(x) for x in d.accuracies]
+        rows.append([s.table, s.row, s.column, None if f is None else round(percent(f.mean), 1),
                      None if f is None else round(percent(f.std), 1), None if f is None else len(f.accuracies),
-                     round(percent(d.mean), 1), round(percent(d.std), 1),
-                     round(percent(a.min()), 1), round(percent(a.max()), 1), len(a), d.source])
+                     round(percent(d.mean), 1), round(percent(d.std), 1), round(min(a), 1), round(max(a), 1),
+                     " / ".join(f"{x:.1f}" for x in a), len(a), d.source])
     return rows
 
 
@@ -1139,7 +1167,7 @@ __all__ = ["METHODS", "RECIPES", "METHOD_REPRESENTATION", "OneShotSpec", "TABLE_
            "SIMITATE_ROWS", "SIMITATE_EVALUATION", "NTU_AUXILIARY_SIZES", "specs", "utd_arrays", "ntu_split",
            "ntu_protocol_rows", "cap_per_class", "utd_references", "simitate_split", "record_names", "regenerable", "split_for", "render_params",
            "modality_sample", "ImageBank", "RunSettings", "lite_trunk", "trunk_from", "describe", "spec_config", "SpecResult",
-           "fit_spec", "run", "run_specs", "class_draws", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
+           "fit_spec", "run", "run_specs", "has_class_choice", "draw_split", "class_draws", "draw_specs", "search_spec", "Recipe", "SearchResult", "recipe_search", "SEARCH_HEADER",
            "fused_scaling_search", "SCALING_HEADER", "scaling_rows", "INERTIAL_SCALINGS",
            "inertial_scaling_search", "best_inertial_scaling", "image_size_search",
            "IMAGE_SIZE_HEADER", "image_size_rows", "best_image_size", "epochs_search", "best_epochs", "epochs_rule",

@@ -122,7 +122,8 @@ class MetricLearningConfig:
             if not is_representation_layer(layer):
                 raise ValueError(f"{name} must name one of {REPRESENTATION_LAYERS} or 'trunk.<submodule>', "
                                  f"not {layer!r}")
-        object.__setattr__(self, "report_on", tuple(self.report_on))  # a list from params is hashable after
+        # params give a list; the frozen config must stay hashable, so store a tuple
+        object.__setattr__(self, "report_on", tuple(self.report_on))
 
     @classmethod
     def sl_dml(cls, **changes) -> "MetricLearningConfig":
@@ -490,17 +491,16 @@ def fit_and_evaluate(images, labels, split: OneShotSplit, config: MetricLearning
         selection += ", batch-norm statistics recomputed on the training images"
     if config.evaluate_on != "embedding":
         selection += f", one-shot on the {config.evaluate_on} features"
-    # the one and only evaluation of the evaluation classes
+    # the cell's evaluation: the selected model, read at ``evaluate_on``, once
+    evaluated = images if eval_images is None else eval_images
     eval_kw = dict(batch_size=max(config.batch_size, 64), image_size=config.image_size, normalize=config.normalize,
                    normalize_embeddings=config.normalize_embeddings)
-    result = evaluate_split(representation(module.model, config.evaluate_on), images if eval_images is None else eval_images,
-                            labels, split, **eval_kw)
+    result = evaluate_split(representation(module.model, config.evaluate_on), evaluated, labels, split, **eval_kw)
     # the other read-outs of the same model, reported beside the cell and never used to choose anything
     readouts = {config.evaluate_on: result.accuracy}
     for layer in dict.fromkeys(config.report_on):
         if layer not in readouts:
-            readouts[layer] = evaluate_split(representation(module.model, layer),
-                                             images if eval_images is None else eval_images, labels, split,
+            readouts[layer] = evaluate_split(representation(module.model, layer), evaluated, labels, split,
                                              **eval_kw).accuracy
     run = OneShotRunResult(accuracy=result.accuracy, result=result, split=split.name, selection=selection,
                            selected_epoch=selected, epochs_trained=epochs,
