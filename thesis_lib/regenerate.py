@@ -398,6 +398,19 @@ def _outputs(manifest: Path) -> set[str]:
     return set(_read_record(manifest).get("outputs", {}))
 
 
+def _other_manifests(job: Job, root: Path) -> dict[str, set[str]]:
+    """``{run: its outputs}`` of every manifest under ``root`` besides ``job``'s own."""
+    return {m.stem: _outputs(m) for m in sorted((root / "manifest").glob("*.json")) if m.stem != job.name}
+
+
+def _remove_files(paths) -> list[Path]:
+    """Delete those of ``paths`` that are files; returns them."""
+    removed = [p for p in paths if p.is_file()]
+    for path in removed:
+        path.unlink()
+    return removed
+
+
 def claimed_outputs(root: Path) -> set[str]:
     """Every output that some run's manifest under ``root`` lists."""
     return set().union(*(_outputs(m) for m in (root / "manifest").glob("*.json")))
@@ -407,10 +420,7 @@ def remove_unclaimed(before: set[str], root: Path) -> list[Path]:
     """Delete the outputs that a manifest listed ``before`` this call and none lists now. A job's rerun
     keeps an old output that another run's old manifest lists too (it may have moved there); when
     both ran side by side, neither claims it afterwards. Returns the paths removed."""
-    removed = [root / rel for rel in sorted(before - claimed_outputs(root)) if (root / rel).is_file()]
-    for path in removed:
-        path.unlink()
-    return removed
+    return _remove_files(root / rel for rel in sorted(before - claimed_outputs(root)))
 
 
 def remove_obsolete(names: list[str], jobs: list[Job], root: Path) -> list[Path]:
@@ -423,10 +433,7 @@ def remove_obsolete(names: list[str], jobs: list[Job], root: Path) -> list[Path]
         paths = [root / rel for rel in sorted(_outputs(root / "manifest" / f"{name}.json") - claimed)]
         paths += [root / "notebooks" / f"{name}.ipynb", root / "notebooks" / f"{name}.html",
                   root / "manifest" / f"{name}.json", root / "records" / f"{name}.json", root / ".state" / f"{name}.json"]
-        for path in paths:
-            if path.is_file():
-                path.unlink()
-                removed.append(path)
+        removed += _remove_files(paths)
     return removed
 
 
@@ -727,17 +734,11 @@ def clear_previous_outputs(job: Job, root: Path) -> list[Path]:
     """Remove the outputs of ``job``'s previous run (its manifest) that no other run's manifest
     lists, and return them: the rerun writes its own, and one it no longer writes (a part that
     trained rows and now only pools them) must not outlive it in the results."""
-    mine = root / "manifest" / f"{job.name}.json"
-    outputs = _outputs(mine)
+    outputs = _outputs(root / "manifest" / f"{job.name}.json")
     if not outputs:
         return []
-    for other in (root / "manifest").glob("*.json"):
-        if other != mine:
-            outputs -= _outputs(other)
-    removed = [root / rel for rel in sorted(outputs) if (root / rel).is_file()]
-    for path in removed:
-        path.unlink()
-    return removed
+    outputs -= set().union(*_other_manifests(job, root).values())
+    return _remove_files(root / rel for rel in sorted(outputs))
 
 
 def output_collisions(job: Job, root: Path, unsettled: frozenset[str] = frozenset()) -> dict[str, list[str]]:
@@ -746,16 +747,10 @@ def output_collisions(job: Job, root: Path, unsettled: frozenset[str] = frozense
     ``unsettled``: the runs still to finish in this call, whose manifests are from their previous run
     (an output may have moved between parts); each of them is checked against this job's new manifest
     when it finishes, so every pair is seen once."""
-    mine = root / "manifest" / f"{job.name}.json"
-    outputs = _outputs(mine)
-    found = {}
-    for other in sorted((root / "manifest").glob("*.json")):
-        if other == mine or other.stem in unsettled:
-            continue
-        shared = sorted(outputs & _outputs(other))
-        if shared:
-            found[other.stem] = shared
-    return found
+    outputs = _outputs(root / "manifest" / f"{job.name}.json")
+    shared = {name: sorted(outputs & theirs) for name, theirs in _other_manifests(job, root).items()
+              if name not in unsettled}
+    return {name: files for name, files in shared.items() if files}
 
 
 def _execute_job(job: Job, run: _Run, progress: bool, prefix: str = "") -> float:
